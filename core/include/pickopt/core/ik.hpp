@@ -1,0 +1,42 @@
+#pragma once
+// Inverse kinematics: the closed form for the AUBO-i5 / UR family (three parallel middle axes,
+// Zhang et al. 2024 eqs. 3-23) and a numeric multi-start solver for any chain, behind one interface.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pickopt/core/robot.hpp"
+
+namespace pickopt {
+
+struct IkOptions {
+  bool within_limits = false;      ///< keep only solutions inside the joint limits (adds +-2pi copies)
+  double tolerance = 1e-9;         ///< every returned branch reproduces the pose to this (m and rad)
+  int singular_samples = 8;        ///< samples of the one-parameter family at a singular wrist
+  // numeric IK only
+  int restarts = 16;               ///< random starts (plus the seed configuration if given)
+  std::uint64_t seed = 1;          ///< seed of the random starts
+};
+
+struct IkResult {
+  std::vector<JointVector> solutions;  ///< each verified by FK
+  std::string reason;                  ///< why there are none / notes (singular wrist, ...); "ok" otherwise
+  bool singular = false;               ///< a wrist or elbow singularity was met
+};
+
+/// All analytic solutions (up to 8; more at a singular wrist, sampled) for the flange/tool pose.
+/// Requires robot.analytic_ik; throws InfeasibleError otherwise.
+IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
+/// Numeric IK for any chain (multi-start, joint limits, Ceres least squares); distinct solutions.
+IkResult ik_numeric(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {},
+                    const JointVector* seed_q = nullptr);
+/// Analytic when available, numeric otherwise.
+IkResult ik(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
+
+/// Weighted joint distance sum_i w_i |q_i - r_i| (Zhang: "according to the size of the angle spinor").
+double weighted_joint_distance(const JointVector& q, const JointVector& reference, const Eigen::VectorXd& weights);
+/// Index of the solution closest to `reference` under the weighted metric; -1 when empty.
+int closest_solution(const std::vector<JointVector>& solutions, const JointVector& reference,
+                     const Eigen::VectorXd& weights);
+
+}  // namespace pickopt

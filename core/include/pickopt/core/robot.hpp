@@ -1,0 +1,86 @@
+#pragma once
+// Serial-chain robot models: built from modified (Craig) or standard D-H tables, or from a URDF chain.
+// Every joint is revolute: T_i = pre_i * Rot(axis_i, q_i + offset_i) * post_i, which covers all three
+// sources with one forward-kinematics routine.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace pickopt {
+
+enum class DhConvention { Modified, Standard };
+
+/// One D-H row, SI units. Modified (Craig): Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i) (Zhang eq. 1).
+/// Standard: Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
+struct DhRow {
+  double alpha_rad = 0;
+  double a_m = 0;
+  double theta_offset_rad = 0;
+  double d_m = 0;
+};
+
+/// Rotor model of a joint's reducer (Ma et al. 2023, section 6): rated speeds and life of the rotors.
+struct RotorSpec {
+  double inner_rated_speed_rpm = 0;
+  double outer_rated_speed_rpm = 0;
+  double life_h = 0;
+};
+
+struct JointSpec {
+  std::string name;
+  double lower_rad = -M_PI;
+  double upper_rad = M_PI;
+  double max_velocity_rad_s = 0;
+  double max_acceleration_rad_s2 = 0;
+  double rated_power_w = 0;
+  double gear_ratio = 1;
+  RotorSpec rotor;
+};
+
+/// One revolute joint of a general chain: pre * Rot(axis, q + offset) * post.
+struct ChainJoint {
+  Eigen::Isometry3d pre = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double offset_rad = 0;
+  Eigen::Isometry3d post = Eigen::Isometry3d::Identity();
+};
+
+struct RobotModel {
+  std::string name;
+  std::string description;
+  std::string source;                 ///< file (or "embedded:NAME") the model was read from
+  DhConvention convention = DhConvention::Modified;
+  std::vector<DhRow> dh;              ///< empty for URDF-loaded chains
+  std::vector<JointSpec> joints;
+  std::vector<ChainJoint> chain;      ///< the kinematics actually used by fk()/jacobian()
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< world <- robot base
+  Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();  ///< flange <- tool point
+  double reach_m = 0;                 ///< documented reach, 0 when unknown
+  bool analytic_ik = false;           ///< true when the AUBO/UR-family closed form applies
+
+  std::size_t dof() const { return chain.size(); }
+  /// Sum of link lengths and offsets, L = sum(a_i + d_i) (Ma et al. 2023, eq. 1).
+  double link_length_sum_m() const;
+};
+
+using JointVector = Eigen::VectorXd;
+
+/// Build the chain (RobotModel::chain) from the D-H table and convention.
+void build_chain_from_dh(RobotModel& robot);
+
+/// Flange (or tool, when with_tool) pose in the world frame. q.size() must equal dof().
+Eigen::Isometry3d fk(const RobotModel& robot, const JointVector& q, bool with_tool = true);
+/// Poses of every joint frame after its rotation (size dof()), world frame, plus the final pose.
+std::vector<Eigen::Isometry3d> fk_all(const RobotModel& robot, const JointVector& q, bool with_tool = true);
+/// Geometric Jacobian (6 x dof): rows 0-2 linear velocity of the tool point, rows 3-5 angular velocity,
+/// both in the world frame.
+Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const RobotModel& robot, const JointVector& q,
+                                                   bool with_tool = true);
+
+/// True when every q_i lies inside [lower_i, upper_i] (inclusive, with tolerance tol).
+bool within_limits(const RobotModel& robot, const JointVector& q, double tol = 1e-12);
+
+/// Build an Isometry from xyz (m) and roll-pitch-yaw (rad, URDF convention: R = Rz(y) Ry(p) Rx(r)).
+Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+
+}  // namespace pickopt

@@ -1,0 +1,1 @@
+pickopt_library(energy DEPS pickopt::core)

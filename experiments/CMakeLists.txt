@@ -1,0 +1,9 @@
+pickopt_library(experiments
+  DEPS pickopt::core pickopt::solvers pickopt::energy pickopt::calibration
+       CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE_DEPS yaml-cpp)
+add_executable(pickopt cli/main.cpp)
+target_link_libraries(pickopt PRIVATE pickopt::experiments)
+target_compile_definitions(pickopt PRIVATE PICKOPT_VERSION="${PROJECT_VERSION}")
+pickopt_warnings(pickopt)
+install(TARGETS pickopt EXPORT pickoptTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,24 @@
+include(GoogleTest)
+# One test binary per source folder; test files are globbed from tests/<folder>/*.cpp.
+function(pickopt_test_suite folder)
+  cmake_parse_arguments(PT "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${folder} ${srcs})
+  target_link_libraries(test_${folder} PRIVATE ${PT_DEPS} pickopt_test_support GTest::gtest_main GTest::gmock)
+  pickopt_warnings(test_${folder})
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "PICKOPT_SHARED_DATA=${PICKOPT_SHARED_DATA_DIR};PICKOPT_EXE=$<TARGET_FILE:pickopt>")
+endfunction()
+
+add_library(pickopt_test_support INTERFACE)
+target_include_directories(pickopt_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(pickopt_test_support INTERFACE pickopt::core GTest::gtest)
+
+pickopt_test_suite(core DEPS pickopt::core)
+pickopt_test_suite(energy DEPS pickopt::energy)
+pickopt_test_suite(solvers DEPS pickopt::solvers)
+pickopt_test_suite(calibration DEPS pickopt::calibration)
+pickopt_test_suite(experiments DEPS pickopt::experiments)

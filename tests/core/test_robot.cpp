@@ -1,0 +1,185 @@
+// Robot models: D-H chains, FK against hand-computed poses, Jacobian against finite differences,
+// YAML descriptions and their errors.
+#include <gmock/gmock.h>
+
+#include <cmath>
+
+#include "pickopt/core/errors.hpp"
+#include "pickopt/core/rng.hpp"
+#include "pickopt/core/robot_io.hpp"
+#include "pickopt_test.hpp"
+
+namespace pickopt {
+namespace {
+
+using test::poses_near;
+
+JointVector q6(double a, double b, double c, double d, double e, double f) {
+  JointVector q(6);
+  q << a, b, c, d, e, f;
+  return q;
+}
+
+TEST(AuboI5, FlangeAtZeroMatchesAubosUrdfConvention) {
+  const RobotModel r = load_robot("aubo_i5");
+  const Eigen::Isometry3d t = fk(r, JointVector::Zero(6));
+  EXPECT_NEAR(t.translation().x(), 0.0, 1e-12);
+  EXPECT_NEAR(t.translation().y(), -0.2155, 1e-12);  // -(d2 + ... ) = -(0.1215 + 0.094)
+  EXPECT_NEAR(t.translation().z(), 1.0085, 1e-12);   // 0.122 + 0.408 + 0.376 + 0.1025
+}
+
+TEST(AuboI5, HandComputedPoseWithShoulderTurned) {
+  // q1 = 90 deg rotates the whole upright arm about the base z axis: (0, -0.2155) -> (0.2155, 0).
+  const RobotModel r = load_robot("aubo_i5");
+  const Eigen::Isometry3d t = fk(r, q6(M_PI / 2, 0, 0, 0, 0, 0));
+  EXPECT_NEAR(t.translation().x(), 0.2155, 1e-12);
+  EXPECT_NEAR(t.translation().y(), 0.0, 1e-12);
+  EXPECT_NEAR(t.translation().z(), 1.0085, 1e-12);
+}
+
+TEST(AuboI5, HandComputedPoseWithUpperArmHorizontal) {
+  // q2 = +-90 deg lays the straight arm (a2 + a3 + d5 = 0.8865 m above the shoulder) horizontal: the flange
+  // z drops to the shoulder height 0.122 m and the horizontal distance is 0.8865 m along +-x.
+  const RobotModel r = load_robot("aubo_i5");
+  for (double s : {1.0, -1.0}) {
+    const Eigen::Isometry3d t = fk(r, q6(0, s * M_PI / 2, 0, 0, 0, 0));
+    EXPECT_NEAR(std::abs(t.translation().x()), 0.8865, 1e-12);
+    EXPECT_NEAR(t.translation().y(), -0.2155, 1e-12);
+    EXPECT_NEAR(t.translation().z(), 0.122, 1e-12);
+  }
+}
+
+TEST(AuboI5, Zhang2024TableIsTheSameArmWithJoint2ShiftedByPi) {
+  const RobotModel aubo = load_robot("aubo_i5");
+  const RobotModel zhang = load_robot("aubo_i5_zhang2024");
+  Rng rng(7);
+  for (int k = 0; k < 100; ++k) {
+    JointVector q(6);
+    for (int i = 0; i < 6; ++i) q[i] = rng.uniform(-M_PI, M_PI);
+    JointVector shifted = q;
+    shifted[1] += M_PI;
+    EXPECT_TRUE(poses_near(fk(zhang, q), fk(aubo, shifted), 1e-12));
+  }
+  EXPECT_LT(fk(zhang, JointVector::Zero(6)).translation().z(), 0.0);  // hangs downwards at q = 0
+}
+
+TEST(Kinematics, StandardAndModifiedDhDescribeTheSamePlanarArm) {
+  // A planar 2R arm: standard rows [alpha, a, theta, d] = [0, l1], [0, l2];
+  // modified rows carry the lengths one row later, with the last length in the tool.
+  RobotModel std_arm, mod_arm;
+  std_arm.convention = DhConvention::Standard;
+  std_arm.dh = {{0, 0.3, 0, 0}, {0, 0.2, 0, 0}};
+  mod_arm.convention = DhConvention::Modified;
+  mod_arm.dh = {{0, 0, 0, 0}, {0, 0.3, 0, 0}};
+  mod_arm.tool.translation() = Eigen::Vector3d(0.2, 0, 0);
+  for (auto* r : {&std_arm, &mod_arm}) {
+    r->joints.resize(2);
+    build_chain_from_dh(*r);
+  }
+  JointVector q(2);
+  q << 0.4, -1.1;
+  const Eigen::Vector3d expected(0.3 * std::cos(0.4) + 0.2 * std::cos(0.4 - 1.1), 0.3 * std::sin(0.4) + 0.2 * std::sin(0.4 - 1.1), 0);
+  EXPECT_LT((fk(std_arm, q).translation() - expected).norm(), 1e-12);
+  EXPECT_LT((fk(mod_arm, q).translation() - expected).norm(), 1e-12);
+}
+
+TEST(Kinematics, JacobianMatchesFiniteDifferences) {
+  for (const char* name : {"aubo_i5", "rocr6"}) {
+    const RobotModel r = load_robot(name);
+    Rng rng(3);
+    for (int k = 0; k < 20; ++k) {
+      JointVector q(6);
+      for (int i = 0; i < 6; ++i) q[i] = rng.uniform(-3, 3);
+      const auto jac = jacobian(r, q);
+      const Eigen::Isometry3d t0 = fk(r, q);
+      const double h = 1e-7;
+      for (int i = 0; i < 6; ++i) {
+        JointVector qh = q;
+        qh[i] += h;
+        const Eigen::Isometry3d t1 = fk(r, qh);
+        const Eigen::Vector3d dv = (t1.translation() - t0.translation()) / h;
+        const Eigen::AngleAxisd aa(t1.linear() * t0.linear().transpose());
+        const Eigen::Vector3d dw = aa.axis() * aa.angle() / h;
+        EXPECT_LT((dv - jac.block<3, 1>(0, i)).norm(), 1e-5) << name << " joint " << i;
+        EXPECT_LT((dw - jac.block<3, 1>(3, i)).norm(), 1e-5) << name << " joint " << i;
+      }
+    }
+  }
+}
+
+TEST(Robots, ShippedDescriptionsLoadWithTheirDocumentedFigures) {
+  EXPECT_THAT(shipped_robot_names(), ::testing::ElementsAre("aubo_i5", "aubo_i5_zhang2024", "rocr6"));
+  const RobotModel rocr6 = load_robot("rocr6");
+  EXPECT_NEAR(rocr6.link_length_sum_m(), 0.980, 1e-12);  // Ma et al. 2023: L = 980 mm
+  const double powers[] = {200, 200, 118, 59, 59, 59};    // Ma et al. 2023, Table 3
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(rocr6.joints[static_cast<std::size_t>(i)].rated_power_w, powers[i]);
+  const RobotModel aubo = load_robot("aubo_i5");
+  EXPECT_NEAR(aubo.joints[0].upper_rad, 175 * M_PI / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(aubo.joints[0].max_velocity_rad_s, 2.5964);
+  EXPECT_DOUBLE_EQ(aubo.joints[5].max_velocity_rad_s, 3.1105);
+  EXPECT_DOUBLE_EQ(aubo.joints[0].gear_ratio, 121);
+}
+
+// ---- bad input ---------------------------------------------------------------------------------
+std::string aubo_yaml() { return "name: t\nconvention: modified\ndh:\n  - [0, 0, 180, 0.122]\njoints:\n"
+  "  - {name: j1, limits_deg: [-175, 175], max_velocity_rad_s: 2, max_acceleration_rad_s2: 8,\n"
+  "     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}\n"; }
+
+void expect_input_error(const std::string& yaml, const std::string& key, int line, const std::string& fragment) {
+  try {
+    robot_from_yaml(yaml, "bad.yaml");
+    ADD_FAILURE() << "no error for key " << key;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "bad.yaml");
+    EXPECT_EQ(e.where().key, key) << e.what();
+    if (line > 0) {
+      EXPECT_EQ(e.where().line, line) << e.what();
+    }
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(fragment));
+  }
+}
+
+TEST(RobotYaml, ValidMinimalDescriptionLoads) {
+  const RobotModel r = robot_from_yaml(aubo_yaml(), "ok.yaml");
+  EXPECT_EQ(r.dof(), 1u);
+}
+
+TEST(RobotYaml, MissingKeyNamesKeyAndLine) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("gear_ratio: 121, "), 17, "");
+  expect_input_error(y, "joints[0].gear_ratio", 6, "missing key");
+}
+
+TEST(RobotYaml, MistypedKeyIsRejectedWithTheAllowedKeys) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("gear_ratio"), 10, "gear_ration");
+  expect_input_error(y, "joints[0].gear_ration", 7, "allowed:");
+}
+
+TEST(RobotYaml, DhRowOfWrongLength) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("[0, 0, 180, 0.122]"), 18, "[0, 0, 180]");
+  expect_input_error(y, "dh[0]", 4, "exactly 4 numbers");
+}
+
+TEST(RobotYaml, NonNumericValueAndUnknownConvention) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("0.122"), 5, "abc");
+  expect_input_error(y, "dh[0][3]", 4, "not a number");
+  std::string c = aubo_yaml();
+  c.replace(c.find("modified"), 8, "craig");
+  expect_input_error(c, "convention", 2, "modified, standard");
+}
+
+TEST(RobotYaml, UnknownRobotNameListsTheShippedOnes) {
+  try {
+    load_robot("aubo_i7");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("aubo_i5, aubo_i5_zhang2024, rocr6"));
+    EXPECT_EQ(e.where().key, "--robot");
+  }
+}
+
+}  // namespace
+}  // namespace pickopt

@@ -1,0 +1,87 @@
+#pragma once
+// Property helpers shared by every test suite (STYLE.md practice 9): write once, use everywhere.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pickopt::test {
+
+/// ../shared/data as configured by CMake (PICKOPT_SHARED_DATA); empty when absent.
+inline std::string shared_data(const std::string& relative) {
+  const char* dir = std::getenv("PICKOPT_SHARED_DATA");
+  if (!dir) return {};
+  const std::filesystem::path p = std::filesystem::path(dir) / relative;
+  return std::filesystem::exists(p) ? p.string() : std::string{};
+}
+
+/// Skip the test cleanly when a shared data file is absent.
+#define PICKOPT_REQUIRE_DATA(var, relative)                                             \
+  const std::string var = ::pickopt::test::shared_data(relative);                       \
+  if (var.empty()) GTEST_SKIP() << "shared data " << (relative) << " not found; skipped"
+
+inline ::testing::AssertionResult poses_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double tol) {
+  const double dt = (a.translation() - b.translation()).norm();
+  const double dr = (a.linear() - b.linear()).norm();
+  if (dt <= tol && dr <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "poses differ: |dt| = " << dt << " m, |dR|_F = " << dr << " (tol " << tol << ")";
+}
+
+inline ::testing::AssertionResult is_rotation(const Eigen::Matrix3d& r, double tol = 1e-9) {
+  const double ortho = (r.transpose() * r - Eigen::Matrix3d::Identity()).norm();
+  if (ortho <= tol && std::abs(r.determinant() - 1.0) <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "not a rotation: |R^T R - I| = " << ortho << ", det = " << r.determinant();
+}
+
+/// `order` holds every value of `expected` exactly once.
+inline ::testing::AssertionResult is_permutation_of(std::vector<int> order, std::vector<int> expected) {
+  std::sort(order.begin(), order.end());
+  std::sort(expected.begin(), expected.end());
+  if (order == expected) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "not a permutation of the expected ids (" << order.size() << " vs "
+                                       << expected.size() << " entries)";
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Run the built pickopt executable (PICKOPT_EXE) with shell-quoted arguments.
+inline CommandResult run_pickopt(const std::vector<std::string>& args) {
+  const char* exe = std::getenv("PICKOPT_EXE");
+  CommandResult r;
+  if (!exe) return r;
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("pickopt_err_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+                    std::to_string(reinterpret_cast<std::uintptr_t>(&r)));
+  std::string cmd = std::string("'") + exe + "'";
+  for (const auto& a : args) {
+    std::string q;
+    for (char c : a) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+    cmd += " '" + q + "'";
+  }
+  cmd += " 2>'" + tmp.string() + "'";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (FILE* f = std::fopen(tmp.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) r.err.append(buf.data(), n);
+    std::fclose(f);
+  }
+  std::filesystem::remove(tmp);
+  return r;
+}
+
+}  // namespace pickopt::test
