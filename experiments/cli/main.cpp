@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   pickopt::cli::add_fk_command(app, out);
   pickopt::cli::add_ik_command(app, out);
   pickopt::cli::add_workspace_command(app, out);
+  pickopt::cli::add_solve_command(app, out);
+  pickopt::cli::add_solvers_command(app, out);
+  pickopt::cli::add_bench_command(app, out);
+  pickopt::cli::add_run_command(app, out);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) pickopt::cli::run_default(out);

@@ -152,17 +152,4 @@ void add_workspace_command(CLI::App& app, Output& out) {
   });
 }
 
-void run_default(Output& out) {
-  // Until the sequencing experiment lands, the default is the AUBO-i5 workspace summary (issue #2).
-  const RobotModel robot = load_robot("aubo_i5");
-  WorkspaceOptions opt;
-  const std::vector<double> hs{0.40, 0.55, 0.60, 0.71, 0.80, 0.92};
-  const WorkspaceSummary s = summarize_workspace(robot, opt, hs);
-  out.line(fmt::format("pickopt default: workspace of {} ({} samples, seed {}); Zhang et al. 2024 Fig. 11", robot.name, s.samples, opt.seed));
-  Table table({"plane height (m)", "radius (m)", "points"});
-  for (const auto& p : s.planes) table.row({fixed(p.height_m, 3), fixed(p.radius_m, 4), std::to_string(p.points)});
-  out.text += table.str();
-  out.line(fmt::format("SLI = L / cbrt(V) = {:.4f} (L = {:.3f} m, V = sphere of reach {:.4f} m)", s.sli, s.link_length_sum_m, s.max_reach_m));
-}
-
 }  // namespace pickopt::cli

@@ -27,7 +27,8 @@ struct IkResult {
 /// All analytic solutions (up to 8; more at a singular wrist, sampled) for the flange/tool pose.
 /// Requires robot.analytic_ik; throws InfeasibleError otherwise.
 IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
-/// Numeric IK for any chain (multi-start, joint limits, Ceres least squares); distinct solutions.
+/// Numeric IK for any chain: multi-start Levenberg–Marquardt on the pose error (seed_q first, then opt.restarts
+/// random starts in the limits); one solution per branch modulo 2 pi, shifted into the limits when within_limits.
 IkResult ik_numeric(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {},
                     const JointVector* seed_q = nullptr);
 /// Analytic when available, numeric otherwise.

@@ -19,6 +19,8 @@ RobotModel load_robot(const std::string& name_or_path);
 
 /// Load the serial chain of a URDF between two named links (e.g. "aubo_base" -> "wrist3_Link").
 /// Revolute and continuous joints become chain joints; fixed joints are folded into the transforms.
+/// Fixed joints after the last movable one go into its `post` (fk(q, false) = tip_link pose, tool = identity);
+/// continuous joints get limits [-2 pi, 2 pi]; acceleration, rated power (0 = unknown) and gear ratio (1) are not in URDF.
 /// Limits and velocities come from the URDF. Throws InputError on a missing file, a parse error,
 /// unknown links, a branch that does not connect them, or unsupported (prismatic/floating) joints.
 RobotModel load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link);

@@ -42,6 +42,13 @@ void add_robots_command(CLI::App& app, Output& out);
 void add_fk_command(CLI::App& app, Output& out);
 void add_ik_command(CLI::App& app, Output& out);
 void add_workspace_command(CLI::App& app, Output& out);
+void add_calibrate_command(CLI::App& app, Output& out);   // experiments/src/cmd_calibrate.cpp
+void add_transform_command(CLI::App& app, Output& out);   // experiments/src/cmd_calibrate.cpp
+void add_handeye_command(CLI::App& app, Output& out);     // experiments/src/cmd_handeye.cpp
+void add_solve_command(CLI::App& app, Output& out);       // experiments/src/cmd_solve.cpp
+void add_solvers_command(CLI::App& app, Output& out);     // experiments/src/cmd_solve.cpp
+void add_bench_command(CLI::App& app, Output& out);       // experiments/src/cmd_bench.cpp
+void add_run_command(CLI::App& app, Output& out);         // experiments/src/cmd_run.cpp
 
 /// What `pickopt` with no arguments runs (the embedded default experiment).
 void run_default(Output& out);

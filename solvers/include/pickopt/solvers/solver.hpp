@@ -1,0 +1,145 @@
+#pragma once
+// The plugin solver interface (STYLE.md practices 1-6): a solver is a small type with one method,
+//   SolverResult solve(const SequencingProblem&, const Budget&, Rng&) const,
+// an options struct declared once with pickopt::OptionTable, and a registration line in builtin.cpp.
+// Solvers never print: they report through the result (and its convergence trace).
+#include <chrono>
+#include <functional>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pickopt/core/options.hpp"
+#include "pickopt/core/rng.hpp"
+#include "pickopt/core/sequencing.hpp"
+
+namespace pickopt::solvers {
+
+/// One budget for every solver (NLopt style), so comparisons are fair. Zero means "no limit".
+struct Budget {
+  std::uint64_t max_evaluations = 0;  ///< cost evaluations (a move's O(1) delta counts as one)
+  double max_time_s = 0;              ///< wall time
+  double target_cost = -std::numeric_limits<double>::infinity();  ///< stop once cost <= target
+};
+
+enum class Termination {
+  Completed,       ///< the algorithm's own stopping rule (e.g. T < Tf, local optimum, iterations done)
+  MaxEvaluations,
+  MaxTime,
+  TargetReached,
+  ProvenOptimal,   ///< exact solver finished with a proof
+  Failed,          ///< an error inside the run (recorded, the sweep goes on)
+};
+std::string to_string(Termination t);
+
+struct TracePoint {
+  std::uint64_t evaluations = 0;
+  double time_s = 0;
+  double cost = 0;
+};
+
+struct SolverResult {
+  std::vector<int> order;  ///< node indices (0-based) of the route
+  double cost = std::numeric_limits<double>::infinity();
+  std::uint64_t evaluations = 0;
+  double runtime_s = 0;
+  Termination termination = Termination::Completed;
+  std::string message;
+  double lower_bound = -std::numeric_limits<double>::infinity();  ///< certified bound; -inf when none
+  bool proven_optimal = false;
+  std::vector<TracePoint> trace;           ///< every improvement of the best cost
+  std::map<std::string, double> metrics;   ///< solver-specific columns, e.g. "cooling_iteration"
+};
+
+struct Capabilities {
+  bool asymmetric = true;   ///< accepts d(i,j) != d(j,i); otherwise refuses such a problem with an error
+  bool stochastic = true;   ///< uses the Rng
+  bool exact = false;       ///< returns proven optima when it finishes
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual SolverResult solve(const SequencingProblem& problem, const Budget& budget, Rng& rng) const = 0;
+};
+
+/// Book-keeping every solver shares: counts evaluations, watches the budget, records the trace.
+class Progress {
+ public:
+  explicit Progress(const Budget& budget);
+  /// Count `k` evaluations. Cheap; call once per candidate evaluated.
+  void count(std::uint64_t k = 1) { evaluations_ += k; }
+  /// True when the budget is exhausted or the target reached; sets the termination reason.
+  bool should_stop();
+  /// Record a new best cost (adds a trace point; target check uses it).
+  void improved(double cost);
+  double best() const { return best_; }
+  std::uint64_t evaluations() const { return evaluations_; }
+  double elapsed_s() const;
+  Termination termination() const { return termination_; }
+  /// Fill the common fields of a result (order, cost, evaluations, runtime, termination, trace).
+  SolverResult finish(std::vector<int> order, double cost, Termination default_reason = Termination::Completed);
+
+ private:
+  Budget budget_;
+  std::chrono::steady_clock::time_point t0_;
+  std::uint64_t evaluations_ = 0;
+  std::uint64_t checks_ = 0;
+  double best_ = std::numeric_limits<double>::infinity();
+  bool stopped_ = false;
+  Termination termination_ = Termination::Completed;
+  std::vector<TracePoint> trace_;
+};
+
+struct SolverInfo {
+  std::string name;
+  std::string summary;
+  Capabilities capabilities;
+  std::vector<OptionInfo> options;
+};
+
+/// Solvers by name (IOHexperimenter-style factory). Unknown names and options are InputErrors.
+class SolverRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<Solver>(const Settings&)>;
+  void add(SolverInfo info, Factory factory);
+
+  /// Register a solver type S with: static constexpr const char* kName, kSummary; static Capabilities
+  /// capabilities(); using Options = ...; Options has static const OptionTable<Options>& table() and
+  /// void validate() const (throws InputError for cross-field rules); S is constructible from Options.
+  template <class S>
+  void add() {
+    add({S::kName, S::kSummary, S::capabilities(), S::Options::table().describe()}, [](const Settings& settings) {
+      typename S::Options options;
+      S::Options::table().apply(options, settings);
+      options.validate();
+      return std::unique_ptr<Solver>(std::make_unique<S>(options));
+    });
+  }
+
+  std::unique_ptr<Solver> create(const std::string& name, const Settings& settings = {}) const;
+  const SolverInfo& info(const std::string& name) const;
+  std::vector<SolverInfo> list() const;
+  std::string names() const;
+
+  /// Every solver shipped with pickopt (registered in solvers/src/builtin.cpp).
+  static const SolverRegistry& builtin();
+
+ private:
+  struct Entry {
+    SolverInfo info;
+    Factory factory;
+  };
+  std::vector<Entry> entries_;
+};
+
+/// Run one solver on one problem with a per-run seed: checks capabilities (an asymmetric problem given to a
+/// symmetric-only solver is an InputError), validates the returned route, re-scores it with the cost model
+/// when that is not pairwise-exact, and turns exceptions thrown inside the run into a Failed result.
+SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
+                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed);
+
+}  // namespace pickopt::solvers

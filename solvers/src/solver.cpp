@@ -1,0 +1,121 @@
+#include "pickopt/solvers/solver.hpp"
+
+#include <algorithm>
+
+#include "pickopt/core/errors.hpp"
+
+namespace pickopt::solvers {
+
+std::string to_string(Termination t) {
+  switch (t) {
+    case Termination::Completed: return "completed";
+    case Termination::MaxEvaluations: return "max_evaluations";
+    case Termination::MaxTime: return "max_time";
+    case Termination::TargetReached: return "target_reached";
+    case Termination::ProvenOptimal: return "proven_optimal";
+    case Termination::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+Progress::Progress(const Budget& budget) : budget_(budget), t0_(std::chrono::steady_clock::now()) {}
+
+double Progress::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+bool Progress::should_stop() {
+  if (stopped_) return true;
+  if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) {
+    termination_ = Termination::MaxEvaluations;
+    stopped_ = true;
+  } else if (best_ <= budget_.target_cost) {
+    termination_ = Termination::TargetReached;
+    stopped_ = true;
+  } else if (budget_.max_time_s > 0 && (++checks_ & 255u) == 0 && elapsed_s() >= budget_.max_time_s) {
+    termination_ = Termination::MaxTime;  // the clock is read every 256 checks to keep the check cheap
+    stopped_ = true;
+  }
+  return stopped_;
+}
+
+void Progress::improved(double cost) {
+  if (cost < best_) {
+    best_ = cost;
+    trace_.push_back({evaluations_, elapsed_s(), cost});
+  }
+}
+
+SolverResult Progress::finish(std::vector<int> order, double cost, Termination default_reason) {
+  SolverResult r;
+  r.order = std::move(order);
+  r.cost = cost;
+  r.evaluations = evaluations_;
+  r.runtime_s = elapsed_s();
+  r.termination = stopped_ ? termination_ : default_reason;
+  improved(cost);
+  r.trace = trace_;
+  return r;
+}
+
+void SolverRegistry::add(SolverInfo info, Factory factory) {
+  for (const auto& e : entries_)
+    if (e.info.name == info.name) throw std::logic_error("solver registered twice: " + info.name);
+  entries_.push_back({std::move(info), std::move(factory)});
+}
+
+std::string SolverRegistry::names() const {
+  std::string s;
+  for (const auto& e : entries_) s += (s.empty() ? "" : ", ") + e.info.name;
+  return s;
+}
+
+const SolverInfo& SolverRegistry::info(const std::string& name) const {
+  for (const auto& e : entries_)
+    if (e.info.name == name) return e.info;
+  throw InputError({"command line", 0, "--solver"}, name, "unknown solver", names());
+}
+
+std::unique_ptr<Solver> SolverRegistry::create(const std::string& name, const Settings& settings) const {
+  for (const auto& e : entries_)
+    if (e.info.name == name) return e.factory(settings);
+  throw InputError({"command line", 0, "--solver"}, name, "unknown solver", names());
+}
+
+std::vector<SolverInfo> SolverRegistry::list() const {
+  std::vector<SolverInfo> out;
+  for (const auto& e : entries_) out.push_back(e.info);
+  return out;
+}
+
+SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
+                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed) {
+  const SolverInfo& info = registry.info(name);
+  if (!info.capabilities.asymmetric && !problem.symmetric)
+    throw InputError({problem.name, 0, "--solver"}, name, "this solver accepts only symmetric costs and the problem is asymmetric",
+                     "a solver that accepts asymmetric costs: see `pickopt solvers`");
+  const auto solver = registry.create(name, settings);  // option errors surface before any run
+  Rng rng(seed, 0);
+  SolverResult r;
+  try {
+    r = solver->solve(problem, budget, rng);
+  } catch (const InputError&) {
+    throw;  // a refusal of the problem itself (too large, ...) is the user's to fix
+  } catch (const InfeasibleError&) {
+    throw;
+  } catch (const std::exception& e) {
+    r = SolverResult{};
+    r.termination = Termination::Failed;
+    r.message = e.what();
+    return r;
+  }
+  if (const std::string why = route_violation(problem, r.order); !why.empty()) {
+    r.termination = Termination::Failed;
+    r.message = "solver returned an invalid route: " + why;
+    return r;
+  }
+  if (problem.model && !problem.model->pairwise_exact()) r.cost = problem.model->sequence_cost(r.order, problem.closed());
+  return r;
+}
+
+}  // namespace pickopt::solvers
