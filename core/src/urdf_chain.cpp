@@ -1,0 +1,170 @@
+// URDF import: the serial chain between two links of a URDF (urdfdom) as a RobotModel.
+// Conventions chosen here (see load_urdf_chain in robot_io.hpp):
+// - a revolute/continuous joint becomes ChainJoint{pre = (fixed transforms since the previous movable
+//   joint) * joint origin, axis = URDF axis (normalised), offset = 0, post = identity};
+// - fixed joints after the last movable joint go into that joint's `post`, so fk(robot, q, false) is the
+//   pose of tip_link and `tool` stays identity for the user's tool;
+// - continuous joints get the limits [-2 pi, 2 pi] (one full turn each way, the range the AUBO URDF uses);
+// - URDF has no acceleration, rated power or (in urdfdom) gear ratio: they stay 0, 0 and 1 (unknown).
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "pickopt/core/errors.hpp"
+#include "pickopt/core/robot_io.hpp"
+
+namespace pickopt {
+namespace {
+
+constexpr double kContinuousLimitRad = 2 * M_PI;
+constexpr std::size_t kLinksListed = 12;
+
+/// Collects urdfdom's error messages (console_bridge) while one file is parsed, instead of printing them.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) messages += (messages.empty() ? "" : "; ") + text;
+  }
+  std::string messages;
+};
+
+urdf::ModelInterfaceSharedPtr parse_urdf_text(const std::string& xml, std::string& errors) {
+  static std::mutex mutex;  // console_bridge's output handler is process-global
+  const std::lock_guard<std::mutex> lock(mutex);
+  CapturedLog capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    capture.messages += (capture.messages.empty() ? "" : "; ") + std::string(e.what());
+    model.reset();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  errors = capture.messages;
+  return model;
+}
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+std::string some_link_names(const urdf::ModelInterface& model) {
+  std::vector<urdf::LinkSharedPtr> links;
+  model.getLinks(links);
+  std::vector<std::string> names;
+  for (const auto& l : links) names.push_back(l->name);
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (std::size_t i = 0; i < names.size() && i < kLinksListed; ++i) list += (list.empty() ? "" : ", ") + names[i];
+  if (names.size() > kLinksListed) list += ", ... (" + std::to_string(names.size()) + " links)";
+  return list;
+}
+
+std::string joint_type_name(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+RobotModel load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, "file"}, path, "cannot open URDF file", "a readable URDF (XML) file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+
+  std::string parse_errors;
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(ss.str(), parse_errors);
+  if (!model)
+    throw InputError({path, 0, "robot"}, "", "URDF parse error: " + (parse_errors.empty() ? "urdfdom rejected the file" : parse_errors),
+                     "a well-formed URDF document with one <robot> root");
+
+  const urdf::LinkConstSharedPtr base = model->getLink(base_link);
+  if (!base) throw InputError({path, 0, "base_link"}, base_link, "no such link in the URDF", some_link_names(*model));
+  const urdf::LinkConstSharedPtr tip = model->getLink(tip_link);
+  if (!tip) throw InputError({path, 0, "tip_link"}, tip_link, "no such link in the URDF", some_link_names(*model));
+
+  // Walk from the tip up to the base, collecting the joints (tip first).
+  std::vector<urdf::JointConstSharedPtr> joints;
+  for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
+    const urdf::JointConstSharedPtr j = link->parent_joint;
+    const urdf::LinkConstSharedPtr parent = j ? model->getLink(j->parent_link_name) : nullptr;
+    if (!j || !parent)
+      throw InputError({path, 0, "tip_link"}, tip_link, "link '" + tip_link + "' is not a descendant of '" + base_link + "'",
+                       "a tip link below the base link in the URDF tree (root: '" + model->getRoot()->name + "')");
+    joints.push_back(j);
+    link = parent;
+  }
+  std::reverse(joints.begin(), joints.end());
+
+  RobotModel robot;
+  robot.name = model->getName();
+  robot.source = path;
+  robot.description = "URDF chain " + base_link + " -> " + tip_link + " of " + path;
+  robot.analytic_ik = false;
+  Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed transforms since the last movable joint
+  for (const auto& j : joints) {
+    const Eigen::Isometry3d origin = to_isometry(j->parent_to_joint_origin_transform);
+    if (j->type == urdf::Joint::FIXED) {
+      pending = pending * origin;
+      continue;
+    }
+    if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS)
+      throw InputError({path, 0, j->name}, joint_type_name(j->type), "unsupported joint type in the chain",
+                       "revolute, continuous or fixed joints");
+    if (j->mimic)
+      throw InputError({path, 0, j->name}, "mimic " + j->mimic->joint_name, "mimic joints are not supported in a chain",
+                       "independent revolute or continuous joints");
+    const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+    if (!(axis.norm() > 1e-12))
+      throw InputError({path, 0, j->name + ".axis"}, "0 0 0", "zero joint axis", "a non-zero axis vector");
+    ChainJoint cj;
+    cj.pre = pending * origin;
+    cj.axis = axis.normalized();
+    robot.chain.push_back(cj);
+    pending = Eigen::Isometry3d::Identity();
+
+    JointSpec spec;
+    spec.name = j->name;
+    if (j->type == urdf::Joint::CONTINUOUS) {
+      spec.lower_rad = -kContinuousLimitRad;
+      spec.upper_rad = kContinuousLimitRad;
+    } else {
+      if (!j->limits)
+        throw InputError({path, 0, j->name + ".limit"}, "", "revolute joint without <limit>", "<limit lower= upper= velocity=>");
+      if (!(j->limits->lower < j->limits->upper))
+        throw InputError({path, 0, j->name + ".limit"}, std::to_string(j->limits->lower) + ", " + std::to_string(j->limits->upper),
+                         "lower limit must be below the upper limit", "lower < upper");
+      spec.lower_rad = j->limits->lower;
+      spec.upper_rad = j->limits->upper;
+    }
+    if (j->limits) spec.max_velocity_rad_s = j->limits->velocity;
+    spec.max_acceleration_rad_s2 = 0;  // unknown: URDF has no acceleration limit
+    spec.rated_power_w = 0;            // unknown
+    spec.gear_ratio = 1;               // AUBO's <property ratio> is not parsed by urdfdom
+    robot.joints.push_back(spec);
+  }
+  if (robot.chain.empty())
+    throw InputError({path, 0, "tip_link"}, tip_link, "no revolute or continuous joint between '" + base_link + "' and '" + tip_link + "'",
+                     "a chain with at least one movable joint");
+  robot.chain.back().post = pending;  // trailing fixed joints: tip_link pose = flange, tool stays identity
+  return robot;
+}
+
+}  // namespace pickopt
