@@ -9,8 +9,12 @@ function(pickopt_test_suite folder)
   add_executable(test_${folder} ${srcs})
   target_link_libraries(test_${folder} PRIVATE ${PT_DEPS} pickopt_test_support GTest::gtest_main GTest::gmock)
   pickopt_warnings(test_${folder})
-  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "PICKOPT_SHARED_DATA=${PICKOPT_SHARED_DATA_DIR};PICKOPT_EXE=$<TARGET_FILE:pickopt>")
+  set(env "PICKOPT_SHARED_DATA=${PICKOPT_SHARED_DATA_DIR}")
+  if(folder STREQUAL "experiments" OR folder STREQUAL "calibration")
+    # CLI tests run the built executable; only these suites depend on it.
+    set(env "${env};PICKOPT_EXE=$<TARGET_FILE:pickopt>")
+  endif()
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${env}")
 endfunction()
 
 add_library(pickopt_test_support INTERFACE)
@@ -22,3 +26,16 @@ pickopt_test_suite(energy DEPS pickopt::energy)
 pickopt_test_suite(solvers DEPS pickopt::solvers)
 pickopt_test_suite(calibration DEPS pickopt::calibration)
 pickopt_test_suite(experiments DEPS pickopt::experiments)
+
+foreach(suite experiments calibration)
+  if(TARGET test_${suite})
+    add_dependencies(test_${suite} pickopt)
+  endif()
+endforeach()
+
+# The exported package works for another CMake project (install + find_package + build + run).
+if(NOT PICKOPT_SANITIZE)  # the consumer is built without sanitizer flags
+add_test(NAME install.find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
