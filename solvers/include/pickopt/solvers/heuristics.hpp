@@ -1,0 +1,177 @@
+#pragma once
+// The heuristic sequencing solvers: `random`, `nearest`, `sa` (Zhang et al. 2024 section 4.2), `aco-pso`
+// (Ma et al. 2023 section 4.1) and the local searches `2opt`, `oropt`, `ls`. Each is a small type behind the
+// plugin interface of solver.hpp, registered in heuristics_registry.cpp. All accept asymmetric costs and
+// every end rule natively (closed tour, free end, fixed end, with or without a fixed start).
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "pickopt/core/options.hpp"
+#include "pickopt/solvers/local_search.hpp"
+#include "pickopt/solvers/solver.hpp"
+
+namespace pickopt::solvers {
+
+// ---- random -------------------------------------------------------------------------------------------
+struct RandomOptions {
+  int samples = 1;  ///< random routes drawn; the best is returned
+  static const OptionTable<RandomOptions>& table();
+  void validate() const {}
+};
+
+/// The papers' baseline: a random traversal (Zhang et al. 2024 Fig. 19, "before optimisation").
+class RandomSolver final : public Solver {
+ public:
+  static constexpr const char* kName = "random";
+  static constexpr const char* kSummary = "random traversal (the papers' baseline): best of `samples` random routes";
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
+  using Options = RandomOptions;
+  explicit RandomSolver(Options o) : o_(o) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
+
+ private:
+  Options o_;
+};
+
+// ---- nearest --------------------------------------------------------------------------------------------
+struct NearestOptions {
+  int starts = 0;  ///< start nodes tried when the start is free (0 = every node); the best route is kept
+  static const OptionTable<NearestOptions>& table();
+  void validate() const {}
+};
+
+/// Greedy nearest neighbour from the start, or the best over several start nodes when none is fixed.
+class NearestSolver final : public Solver {
+ public:
+  static constexpr const char* kName = "nearest";
+  static constexpr const char* kSummary = "nearest neighbour from the start (best over start nodes when free)";
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = false, .exact = false}; }
+  using Options = NearestOptions;
+  explicit NearestSolver(Options o) : o_(o) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
+
+ private:
+  Options o_;
+};
+
+// ---- sa ---------------------------------------------------------------------------------------------------
+struct SaOptions {
+  double Ts = 3000;           ///< initial temperature (Zhang et al. 2024 4.2 (1), Fig. 16)
+  double Tf = 0.02;           ///< end temperature (Zhang 4.2, Tables 2-4)
+  double alpha = 0.99;        ///< geometric cooling T <- alpha T (Zhang 4.2 (3), Table 4)
+  int M = 150;                ///< moves per temperature (Zhang 4.2 (2), Fig. 17)
+  double p_insertion = 1.0;   ///< relative weight of the insertion move (Zhang 4.2 step (2))
+  double p_exchange = 1.0;    ///< relative weight of the exchange move
+  double p_reversal = 1.0;    ///< relative weight of the reversal move
+  std::string polish = "none";  ///< local search applied to the best route at the end
+  static const OptionTable<SaOptions>& table();
+  void validate() const;  ///< Ts > Tf, some move weight > 0
+};
+
+/// Zhang et al.'s simulated annealing: random initial route; per temperature M perturbations by insertion,
+/// exchange or reversal, each accepted by the Metropolis rule exp(-delta/T); T <- alpha T until T < Tf.
+/// Moves are scored by their O(1) cost change (O(segment) for a reversal on asymmetric costs).
+/// Metrics: "cooling_iteration" (temperature step, from 1, at which the best was found; 0 when the initial
+/// route stayed best), "temperature_steps",
+/// "accepted_moves", "sa_cost" (best before polish), "tracking_error" (|tracked - recomputed| cost of the
+/// final current route, a self-check of the deltas).
+class SaSolver final : public Solver {
+ public:
+  static constexpr const char* kName = "sa";
+  static constexpr const char* kSummary =
+      "simulated annealing of Zhang et al. 2024 (insertion/exchange/reversal, Metropolis, geometric cooling)";
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
+  using Options = SaOptions;
+  explicit SaSolver(Options o) : o_(std::move(o)) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
+
+ private:
+  Options o_;
+};
+
+// ---- aco-pso ----------------------------------------------------------------------------------------------
+struct AcoPsoOptions {
+  // particle-swarm stage (Ma et al. 2023 4.1, velocity and position updates)
+  int swarm = 30;                ///< particles
+  int pso_iterations = 100;      ///< PSO iterations
+  double inertia = 0.729;        ///< omega
+  double c1 = 1.49445;           ///< cognitive learning factor
+  double c2 = 1.49445;           ///< social learning factor
+  double vmax = 1.0;             ///< velocity clamp per key
+  int pso_elite = 5;             ///< best distinct PSO routes seeding the pheromone matrix
+  // ant-colony stage (Ma et al. 2023 eqs. 4-6: Ant System)
+  int ants = 0;                  ///< ants per iteration (0 = n)
+  int aco_iterations = 100;      ///< ACO iterations
+  double alpha = 1.0;            ///< pheromone exponent
+  double beta = 5.0;             ///< heuristic exponent, eta = 1/d
+  double rho = 0.5;              ///< evaporation
+  double Q = 1.0;                ///< deposit constant, an ant deposits Q/L on its edges
+  int candidates = 20;           ///< candidate list per node (nearest by d)
+  std::string polish = "none";   ///< local search applied to the best route at the end
+  static const OptionTable<AcoPsoOptions>& table();
+  void validate() const {}
+};
+
+/// Ma et al.'s hybrid ant colony - particle swarm optimisation (section 4.1, Fig. 7): a PSO stage on a
+/// random-key encoding (a particle is a real vector, one key per free node; sorting the keys gives the
+/// route) makes a coarse search whose best distinct routes initialise the pheromone matrix of an Ant System
+/// stage (transition rule eq. 4, eta = 1/d, evaporation and Q/L deposits eqs. 5-6). Pheromone is
+/// directional on asymmetric costs. Metrics: "pso_cost" (best of the PSO stage), "aco_cost" (before polish).
+class AcoPsoSolver final : public Solver {
+ public:
+  static constexpr const char* kName = "aco-pso";
+  static constexpr const char* kSummary =
+      "hybrid ant colony / particle swarm of Ma et al. 2023 (PSO routes seed the Ant System pheromone)";
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
+  using Options = AcoPsoOptions;
+  explicit AcoPsoSolver(Options o) : o_(std::move(o)) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
+
+ private:
+  Options o_;
+};
+
+// ---- 2opt, oropt, ls --------------------------------------------------------------------------------------
+struct LocalSearchOptions {
+  int neighbours = 10;            ///< candidate list length k
+  std::string init = "nearest";   ///< initial route: nearest neighbour or random
+  int starts = 1;                 ///< initial routes (distinct nearest-neighbour starts, or random ones)
+  int kicks = 0;                  ///< iterated local search: double-bridge kicks per start (0 = plain LS)
+  int kick_segment = 50;          ///< longest segment a kick moves
+  static const OptionTable<LocalSearchOptions>& table();
+  void validate() const {}
+};
+
+/// Shared implementation of the three local-search solvers.
+SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget, Rng& rng,
+                                const LocalSearchOptions& o, LocalSearchMoves moves);
+
+/// Local search from nearest-neighbour (or random) routes with the moves of `Moves`; see local_search.hpp.
+template <LocalSearchMoves Moves>
+class LocalSearchSolver final : public Solver {
+ public:
+  static constexpr const char* kName = Moves == LocalSearchMoves::TwoOpt ? "2opt"
+                                       : Moves == LocalSearchMoves::OrOpt ? "oropt"
+                                                                          : "ls";
+  static constexpr const char* kSummary =
+      Moves == LocalSearchMoves::TwoOpt ? "2-opt local search with neighbour lists"
+      : Moves == LocalSearchMoves::OrOpt ? "Or-opt local search (segments of 1-3 nodes, both orientations)"
+                                         : "2-opt + Or-opt until neither improves (optionally iterated with kicks)";
+  /// Deterministic at the defaults (nearest-neighbour start, no kicks); init=random or kicks > 0 use the Rng.
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
+  using Options = LocalSearchOptions;
+  explicit LocalSearchSolver(Options o) : o_(std::move(o)) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override {
+    return solve_local_search(p, budget, rng, o_, Moves);
+  }
+
+ private:
+  Options o_;
+};
+
+using TwoOptSolver = LocalSearchSolver<LocalSearchMoves::TwoOpt>;
+using OrOptSolver = LocalSearchSolver<LocalSearchMoves::OrOpt>;
+using LsSolver = LocalSearchSolver<LocalSearchMoves::Both>;
+
+}  // namespace pickopt::solvers

@@ -1,0 +1,487 @@
+// 2-opt and Or-opt local search on an array route with neighbour lists and don't-look bits (a FIFO of
+// nodes whose surroundings changed), and an iterated local search with double-bridge kicks.
+// Every move is evaluated by its exact cost change; on asymmetric costs a reversal also re-costs the
+// reversed segment's own edges, in O(1) from prefix sums of the forward and backward edge costs
+// (refreshed in O(n) after each applied move, which is rare compared with evaluations).
+// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
+// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#include "pickopt/solvers/local_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numeric>
+#include <stdexcept>
+
+#include "pickopt/solvers/heuristics.hpp"
+#pragma GCC diagnostic pop
+
+namespace pickopt::solvers {
+
+RouteFrame route_frame(const SequencingProblem& p) {
+  RouteFrame f;
+  f.n = static_cast<int>(p.n);
+  f.closed = p.closed();
+  f.lo = (!f.closed && p.start >= 0) ? 1 : 0;
+  f.hi = (p.end == EndRule::Fixed) ? f.n - 2 : f.n - 1;
+  return f;
+}
+
+std::vector<int> random_route(const SequencingProblem& p, Rng& rng) {
+  const int n = static_cast<int>(p.n);
+  const int first = p.start;
+  const int last = p.end == EndRule::Fixed ? p.end_node : -1;
+  std::vector<int> free_nodes;
+  for (int v = 0; v < n; ++v)
+    if (v != first && v != last) free_nodes.push_back(v);
+  for (std::size_t k = free_nodes.size(); k > 1; --k)  // Fisher–Yates
+    std::swap(free_nodes[k - 1], free_nodes[rng.below(static_cast<std::uint32_t>(k))]);
+  std::vector<int> order;
+  order.reserve(p.n);
+  if (first >= 0) order.push_back(first);
+  order.insert(order.end(), free_nodes.begin(), free_nodes.end());
+  if (last >= 0 && last != first) order.push_back(last);
+  return order;
+}
+
+std::vector<int> nearest_neighbour_route(const SequencingProblem& p, int first) {
+  const int n = static_cast<int>(p.n);
+  const int last = (p.end == EndRule::Fixed && p.end_node != first) ? p.end_node : -1;
+  std::vector<int> rest;
+  for (int v = 0; v < n; ++v)
+    if (v != first && v != last) rest.push_back(v);
+  std::vector<int> order{first};
+  order.reserve(p.n);
+  int cur = first;
+  while (!rest.empty()) {
+    const double* row = p.row(cur);
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < rest.size(); ++k)
+      if (row[rest[k]] < row[rest[best]]) best = k;
+    cur = rest[best];
+    order.push_back(cur);
+    rest[best] = rest.back();
+    rest.pop_back();
+  }
+  if (last >= 0) order.push_back(last);
+  return order;
+}
+
+std::vector<int> possible_first_nodes(const SequencingProblem& p) {
+  if (!p.closed() && p.start >= 0) return {p.start};
+  std::vector<int> out;
+  for (int v = 0; v < static_cast<int>(p.n); ++v)
+    if (!(p.end == EndRule::Fixed && v == p.end_node && p.n > 1)) out.push_back(v);
+  return out;
+}
+
+void normalise_route(const SequencingProblem& p, std::vector<int>& order) {
+  if (!p.closed() || p.start < 0) return;
+  const auto it = std::find(order.begin(), order.end(), p.start);
+  if (it != order.end()) std::rotate(order.begin(), it, order.end());
+}
+
+std::vector<std::vector<int>> neighbour_lists(const SequencingProblem& p, int k) {
+  const int n = static_cast<int>(p.n);
+  const int kk = std::max(0, std::min(k, n - 1));
+  std::vector<std::vector<int>> out(p.n);
+  std::vector<int> others;
+  for (int i = 0; i < n; ++i) {
+    others.clear();
+    for (int j = 0; j < n; ++j)
+      if (j != i) others.push_back(j);
+    auto closer = [&](int a, int b) {
+      const double da = p.c(i, a) + p.c(a, i), db = p.c(i, b) + p.c(b, i);
+      return da < db || (da == db && a < b);
+    };
+    std::partial_sort(others.begin(), others.begin() + kk, others.end(), closer);
+    out[static_cast<std::size_t>(i)].assign(others.begin(), others.begin() + kk);
+  }
+  return out;
+}
+
+namespace {
+
+constexpr int kNone = -1;  // the missing neighbour beyond a free end of an open path
+
+class RouteSearch {
+ public:
+  RouteSearch(const SequencingProblem& p, std::vector<int>& order, const LocalSearchConfig& cfg, Progress& progress)
+      : p_(p),
+        d_(p.d.data()),
+        n_(static_cast<int>(p.n)),
+        f_(route_frame(p)),
+        ord_(order),
+        pos_(p.n),
+        asym_(!p.symmetric),
+        two_opt_(cfg.moves != LocalSearchMoves::OrOpt),
+        or_opt_(cfg.moves != LocalSearchMoves::TwoOpt),
+        kick_segment_(std::max(1, cfg.kick_segment)),
+        nb_(neighbour_lists(p, cfg.neighbours)),
+        queued_(p.n, 0),
+        progress_(progress) {
+    if (asym_) {
+      fwd_.assign(p.n, 0.0);
+      bwd_.assign(p.n, 0.0);
+    }
+    rebuild();
+    eps_ = 1e-10 * std::max(1.0, std::abs(cost_));
+  }
+
+  double cost() const { return cost_; }
+  double eps() const { return eps_; }
+  const RouteFrame& frame() const { return f_; }
+
+  void push_all() {
+    for (int v : ord_) push(v);
+  }
+
+  /// Process the queue until no queued node yields an improving move (or the budget runs out).
+  void run() {
+    while (!queue_.empty()) {
+      if (progress_.should_stop()) return;
+      const int a = queue_.front();
+      queue_.pop_front();
+      queued_[static_cast<std::size_t>(a)] = 0;
+      bool improved = two_opt_ && try_two_opt(a);
+      if (!improved && or_opt_) improved = try_or_opt(a);
+      if (improved) push(a);
+    }
+  }
+
+  /// Rotate a closed tour by r positions (the cycle and its cost are unchanged).
+  void rotate_by(int r) {
+    if (!f_.closed || n_ < 2) return;
+    std::rotate(ord_.begin(), ord_.begin() + (r % n_), ord_.end());
+    rebuild_keep_cost();
+  }
+
+  /// Replace the route (a previously saved state of cost `cost`).
+  void reset(const std::vector<int>& order, double cost) {
+    ord_ = order;
+    rebuild_keep_cost();
+    cost_ = cost;
+  }
+
+  /// Double-bridge kick (Martin, Otto & Felten 1991): exchange two consecutive segments B, C of at most
+  /// kick_segment nodes inside the movable range, A B C D -> A C B D. False when the range is too short.
+  bool kick(Rng& rng) {
+    const int lo = f_.closed ? 1 : f_.lo;  // position 0 excluded on a closed tour: the swap is then no rotation
+    const int span = f_.hi + 1 - lo;
+    if (span < 3) return false;
+    const int lb = 1 + static_cast<int>(rng.below(static_cast<std::uint32_t>(std::min(kick_segment_, span - 1))));
+    const int lc = 1 + static_cast<int>(rng.below(static_cast<std::uint32_t>(std::min(kick_segment_, span - lb))));
+    const int x = lo + static_cast<int>(rng.below(static_cast<std::uint32_t>(span - lb - lc + 1)));
+    const int y = x + lb, z = y + lc;
+    const int a = at(x - 1), b1 = ord_[x], bl = ord_[y - 1], c1 = ord_[y], cl = ord_[z - 1], dd = at(z);
+    const double delta = w(a, c1) + w(cl, b1) + w(bl, dd) - w(a, b1) - w(bl, c1) - w(cl, dd);
+    progress_.count();
+    std::rotate(ord_.begin() + x, ord_.begin() + y, ord_.begin() + z);
+    reindex(x, z - 1);
+    cost_ += delta;
+    for (int v : {a, b1, bl, c1, cl, dd}) push(v);
+    return true;
+  }
+
+ private:
+  double c(int u, int v) const { return d_[static_cast<std::size_t>(u) * p_.n + static_cast<std::size_t>(v)]; }
+  double w(int u, int v) const { return (u < 0 || v < 0) ? 0.0 : c(u, v); }
+  /// Node at position k, wrapping on a closed tour, kNone beyond the ends of an open path.
+  int at(int k) const {
+    if (k < 0) return f_.closed ? ord_[static_cast<std::size_t>(n_ - 1)] : kNone;
+    if (k >= n_) return f_.closed ? ord_[0] : kNone;
+    return ord_[static_cast<std::size_t>(k)];
+  }
+  void push(int v) {
+    if (v < 0 || queued_[static_cast<std::size_t>(v)]) return;
+    queued_[static_cast<std::size_t>(v)] = 1;
+    queue_.push_back(v);
+  }
+  void rebuild() {
+    rebuild_keep_cost();
+    cost_ = route_cost(p_, ord_);
+  }
+  void rebuild_keep_cost() {
+    for (int k = 0; k < n_; ++k) pos_[static_cast<std::size_t>(ord_[static_cast<std::size_t>(k)])] = k;
+    refresh_prefix(1);
+  }
+  void reindex(int from, int to) {
+    for (int k = from; k <= to; ++k) pos_[static_cast<std::size_t>(ord_[static_cast<std::size_t>(k)])] = k;
+    refresh_prefix(std::max(1, from));
+  }
+  /// fwd_[k] = sum of d(ord[t], ord[t+1]) for t < k; bwd_ the same edges traversed backwards.
+  void refresh_prefix(int from) {
+    if (!asym_) return;
+    for (int k = std::max(1, from); k < n_; ++k) {
+      const int u = ord_[static_cast<std::size_t>(k - 1)], v = ord_[static_cast<std::size_t>(k)];
+      fwd_[static_cast<std::size_t>(k)] = fwd_[static_cast<std::size_t>(k - 1)] + c(u, v);
+      bwd_[static_cast<std::size_t>(k)] = bwd_[static_cast<std::size_t>(k - 1)] + c(v, u);
+    }
+  }
+  /// Cost change of the edges inside positions [i, j] when they are traversed backwards (0 if symmetric).
+  double internal(int i, int j) const {
+    if (!asym_) return 0.0;
+    const auto I = static_cast<std::size_t>(i), J = static_cast<std::size_t>(j);
+    return (bwd_[J] - bwd_[I]) - (fwd_[J] - fwd_[I]);
+  }
+
+  // ---- 2-opt: reverse positions [s, e] --------------------------------------------------------------
+  bool reversal_valid(int s, int e) const {
+    return s >= f_.lo && e <= f_.hi && s < e && !(f_.closed && s == 0 && e == n_ - 1);
+  }
+  double reversal_delta(int s, int e) const {
+    const int a = at(s - 1), b = at(e + 1), x = ord_[static_cast<std::size_t>(s)], y = ord_[static_cast<std::size_t>(e)];
+    return w(a, y) + w(x, b) - w(a, x) - w(y, b) + internal(s, e);
+  }
+  bool try_two_opt(int a) {
+    const int i = pos_[static_cast<std::size_t>(a)];
+    double best = -eps_;
+    int bs = -1, be = -1;
+    auto consider = [&](int s, int e) {
+      if (!reversal_valid(s, e)) return;
+      progress_.count();
+      const double delta = reversal_delta(s, e);
+      if (delta < best) {
+        best = delta;
+        bs = s;
+        be = e;
+      }
+    };
+    auto pair_with = [&](int cnode) {
+      const int j = pos_[static_cast<std::size_t>(cnode)];
+      if (i < j) {  // new edge a -> c by reversing (i, j] or [i, j)
+        consider(i + 1, j);
+        consider(i, j - 1);
+      } else if (j < i) {
+        consider(j + 1, i);
+        consider(j, i - 1);
+      }
+    };
+    for (int cnode : nb_[static_cast<std::size_t>(a)]) pair_with(cnode);
+    if (!f_.closed && f_.lo == 0) pair_with(ord_.front());  // a free start can move to the front
+    if (!f_.closed && f_.hi == n_ - 1) pair_with(ord_.back());  // a free end likewise
+    if (asym_ && f_.lo == 0 && f_.hi == n_ - 1 && (i == 0 || i == n_ - 1)) consider(0, n_ - 1);  // whole path backwards
+    if (bs < 0) return false;
+    for (int v : {at(bs - 1), ord_[static_cast<std::size_t>(bs)], ord_[static_cast<std::size_t>(be)], at(be + 1)}) push(v);
+    std::reverse(ord_.begin() + bs, ord_.begin() + be + 1);
+    reindex(bs, be);
+    cost_ += best;
+    return true;
+  }
+
+  // ---- Or-opt: move segment [s, e] (1..3 nodes) into gap g (between positions g-1 and g) -------------
+  bool try_or_opt(int a) {
+    const int i0 = pos_[static_cast<std::size_t>(a)];
+    double best = -eps_;
+    int bs = -1, be = -1, bg = -1;
+    bool brev = false;
+    for (int len = 1; len <= 3; ++len) {
+      if (f_.closed && n_ - len < 2) break;
+      for (int variant = 0; variant < (len == 1 ? 1 : 2); ++variant) {
+        const int s = variant == 0 ? i0 : i0 - len + 1, e = s + len - 1;
+        if (s < f_.lo || e > f_.hi) continue;
+        const int s1 = ord_[static_cast<std::size_t>(s)], sl = ord_[static_cast<std::size_t>(e)];
+        const int pa = at(s - 1), pb = at(e + 1);
+        const double removal = w(pa, pb) - w(pa, s1) - w(sl, pb);
+        const double rev_inside = internal(s, e);
+        auto consider_gap = [&](int g) {
+          if (f_.closed && g == 0) g = n_;  // the same edge, ord[n-1] -> ord[0]
+          if (g < f_.lo || g > f_.hi + 1 || (g >= s && g <= e + 1)) return;
+          if (f_.closed && g == n_ && s == 0) return;
+          const int u = at(g - 1), v = at(g);
+          const double base = removal - w(u, v);
+          progress_.count();
+          const double fwd = base + w(u, s1) + w(sl, v);
+          if (fwd < best) {
+            best = fwd;
+            bs = s, be = e, bg = g, brev = false;
+          }
+          if (len > 1) {
+            progress_.count();
+            const double rev = base + w(u, sl) + w(s1, v) + rev_inside;
+            if (rev < best) {
+              best = rev;
+              bs = s, be = e, bg = g, brev = true;
+            }
+          }
+        };
+        for (int end_node : {s1, sl}) {
+          for (int cnode : nb_[static_cast<std::size_t>(end_node)]) {
+            const int pc = pos_[static_cast<std::size_t>(cnode)];
+            if (pc >= s && pc <= e) continue;
+            consider_gap(pc);
+            consider_gap(pc + 1);
+          }
+          if (len == 1) break;
+        }
+        if (!f_.closed && f_.lo == 0) consider_gap(0);
+        if (!f_.closed && f_.hi == n_ - 1) consider_gap(n_);
+      }
+    }
+    if (bs < 0) return false;
+    for (int v : {at(bs - 1), at(be + 1), at(bg - 1), at(bg), ord_[static_cast<std::size_t>(bs)],
+                  ord_[static_cast<std::size_t>(be)]})
+      push(v);
+    const int len = be - bs + 1;
+    int ns = 0, from = 0, to = 0;
+    if (bg > be + 1) {
+      std::rotate(ord_.begin() + bs, ord_.begin() + be + 1, ord_.begin() + bg);
+      ns = bg - len, from = bs, to = bg - 1;
+    } else {
+      std::rotate(ord_.begin() + bg, ord_.begin() + bs, ord_.begin() + be + 1);
+      ns = bg, from = bg, to = be;
+    }
+    if (brev) std::reverse(ord_.begin() + ns, ord_.begin() + ns + len);
+    reindex(from, to);
+    cost_ += best;
+    return true;
+  }
+
+  const SequencingProblem& p_;
+  const double* d_;
+  int n_;
+  RouteFrame f_;
+  std::vector<int>& ord_;
+  std::vector<int> pos_;
+  std::vector<double> fwd_, bwd_;
+  bool asym_;
+  bool two_opt_, or_opt_;
+  int kick_segment_;
+  std::vector<std::vector<int>> nb_;
+  std::deque<int> queue_;
+  std::vector<char> queued_;
+  Progress& progress_;
+  double cost_ = 0;
+  double eps_ = 0;
+};
+
+}  // namespace
+
+namespace {
+double improve(const SequencingProblem& p, std::vector<int>& order, const LocalSearchConfig& config,
+               Progress& progress, Rng& rng);
+}  // namespace
+
+double local_search(const SequencingProblem& p, std::vector<int>& order, const LocalSearchConfig& config,
+                    Progress& progress, Rng& rng) {
+  normalise_route(p, order);  // a closed tour may arrive rotated
+  if (const std::string why = route_violation(p, order); !why.empty())
+    throw std::logic_error("local_search: the initial route is invalid: " + why);
+  const double cost = improve(p, order, config, progress, rng);
+  normalise_route(p, order);
+  return cost;
+}
+
+namespace {
+
+double improve(const SequencingProblem& p, std::vector<int>& order, const LocalSearchConfig& config,
+               Progress& progress, Rng& rng) {
+  RouteSearch search(p, order, config, progress);
+  const RouteFrame f = search.frame();
+  if (f.movable() < 2 || (f.closed && f.n < 3)) return search.cost();  // nothing can change
+  search.push_all();
+  search.run();
+  // Don't-look bits are a heuristic filter: a reversal elsewhere flips the orientation of nodes it does not
+  // queue, and on asymmetric costs a reversal's value depends on edges far from its ends. So confirm with
+  // sweeps over every node until one applies no move, which certifies a local optimum. A closed tour is
+  // rotated by half before each sweep and needs two clean sweeps, so that Or-opt segments and reversed arcs
+  // crossing position 0 are tried as well.
+  const int clean_needed = f.closed ? 2 : 1;
+  for (int pass = 0, clean = 0; pass < 1000 && clean < clean_needed && !progress.should_stop(); ++pass) {
+    const double before = search.cost();
+    search.rotate_by(f.n / 2);
+    search.push_all();
+    search.run();
+    clean = search.cost() < before - search.eps() ? 0 : clean + 1;
+  }
+  progress.improved(search.cost());
+  if (config.kicks > 0) {
+    std::vector<int> best = order;
+    double best_cost = search.cost();
+    for (int k = 0; k < config.kicks && !progress.should_stop(); ++k) {
+      if (f.closed) search.rotate_by(static_cast<int>(rng.below(static_cast<std::uint32_t>(f.n))));
+      if (!search.kick(rng)) break;
+      search.run();
+      if (search.cost() <= best_cost + search.eps()) {  // accept equal routes too (plateau moves)
+        if (search.cost() < best_cost - search.eps()) progress.improved(search.cost());
+        best = order;
+        best_cost = search.cost();
+      } else {
+        search.reset(best, best_cost);
+      }
+    }
+    if (order != best) search.reset(best, best_cost);
+    return best_cost;
+  }
+  return search.cost();
+}
+
+}  // namespace
+
+double polish_route(const SequencingProblem& p, std::vector<int>& order, double cost, const std::string& polish,
+                    Progress& progress, Rng& rng) {
+  LocalSearchConfig cfg;
+  if (polish == "none") return cost;
+  if (polish == "2opt") cfg.moves = LocalSearchMoves::TwoOpt;
+  else if (polish == "oropt") cfg.moves = LocalSearchMoves::OrOpt;
+  else if (polish == "ls") cfg.moves = LocalSearchMoves::Both;
+  else throw std::logic_error("polish_route: unknown polish " + polish);
+  return local_search(p, order, cfg, progress, rng);
+}
+
+// ---- the `2opt`, `oropt` and `ls` solvers ------------------------------------------------------------------
+
+const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
+  static const OptionTable<LocalSearchOptions> t = [] {
+    using T = OptionTable<LocalSearchOptions>;
+    T tab;
+    tab.integer("neighbours", &LocalSearchOptions::neighbours, 1, 1000,
+                "candidate list length k (5-10 are the usual values, Johnson & McGeoch 1997)")
+        .choice("init", &LocalSearchOptions::init, {"nearest", "random"},
+                "initial route: nearest neighbour or a random route")
+        .integer("starts", &LocalSearchOptions::starts, 1, 1000000,
+                 "initial routes, best result kept (nearest: distinct start nodes, then random routes)")
+        .integer("kicks", &LocalSearchOptions::kicks, 0, 100000000,
+                 "double-bridge kicks of iterated local search per start (Lourenco et al. 2003); 0 = plain LS")
+        .integer("kick_segment", &LocalSearchOptions::kick_segment, 1, 100000,
+                 "longest segment a double-bridge kick moves (a local double bridge)");
+    return tab;
+  }();
+  return t;
+}
+
+SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget, Rng& rng,
+                                const LocalSearchOptions& o, LocalSearchMoves moves) {
+  Progress progress(budget);
+  const LocalSearchConfig cfg{moves, o.neighbours, o.kicks, o.kick_segment};
+  const std::vector<int> firsts = possible_first_nodes(p);
+  const std::size_t nn_starts =
+      o.init == "nearest" ? std::min(firsts.size(), static_cast<std::size_t>(o.starts)) : std::size_t{0};
+  std::vector<int> best;
+  double best_cost = 0, first_initial = 0;
+  int done = 0;
+  for (int s = 0; s < o.starts; ++s) {
+    if (s > 0 && progress.should_stop()) break;
+    std::vector<int> route = static_cast<std::size_t>(s) < nn_starts
+                                 ? nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts])
+                                 : random_route(p, rng);
+    progress.count();
+    if (s == 0) first_initial = route_cost(p, route);
+    const double cost = local_search(p, route, cfg, progress, rng);
+    ++done;
+    if (best.empty() || cost < best_cost) {
+      best = std::move(route);
+      best_cost = cost;
+      progress.improved(cost);
+    }
+  }
+  normalise_route(p, best);
+  SolverResult r = progress.finish(std::move(best), best_cost);
+  r.metrics["initial_cost"] = first_initial;
+  r.metrics["starts_done"] = done;
+  return r;
+}
+
+}  // namespace pickopt::solvers

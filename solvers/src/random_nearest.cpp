@@ -1,0 +1,76 @@
+// `random` (random traversal baseline) and `nearest` (nearest neighbour). Each counts one evaluation per
+// complete route it builds.
+// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
+// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#include <algorithm>
+
+#include "pickopt/solvers/heuristics.hpp"
+#pragma GCC diagnostic pop
+
+namespace pickopt::solvers {
+
+const OptionTable<RandomOptions>& RandomOptions::table() {
+  static const OptionTable<RandomOptions> t = [] {
+    OptionTable<RandomOptions> tab;
+    tab.integer("samples", &RandomOptions::samples, 1, 100000000,
+                "random routes drawn, best kept (1 = the single random traversal of Zhang et al. 2024 Fig. 19)");
+    return tab;
+  }();
+  return t;
+}
+
+SolverResult RandomSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+  Progress progress(budget);
+  std::vector<int> best;
+  double best_cost = 0;
+  for (int s = 0; s < o_.samples; ++s) {
+    if (s > 0 && progress.should_stop()) break;  // the first route is always drawn
+    std::vector<int> route = random_route(p, rng);
+    const double cost = route_cost(p, route);
+    progress.count();
+    if (best.empty() || cost < best_cost) {
+      best = std::move(route);
+      best_cost = cost;
+      progress.improved(cost);
+    }
+  }
+  normalise_route(p, best);
+  return progress.finish(std::move(best), best_cost);
+}
+
+const OptionTable<NearestOptions>& NearestOptions::table() {
+  static const OptionTable<NearestOptions> t = [] {
+    OptionTable<NearestOptions> tab;
+    tab.integer("starts", &NearestOptions::starts, 0, 100000000,
+                "start nodes tried when the start is free, evenly spread; 0 = every node (O(n^3))");
+    return tab;
+  }();
+  return t;
+}
+
+SolverResult NearestSolver::solve(const SequencingProblem& p, const Budget& budget, Rng&) const {
+  Progress progress(budget);
+  const std::vector<int> all = possible_first_nodes(p);
+  std::vector<int> firsts;
+  const std::size_t want = o_.starts == 0 ? all.size() : std::min(all.size(), static_cast<std::size_t>(o_.starts));
+  for (std::size_t k = 0; k < want; ++k) firsts.push_back(all[k * all.size() / want]);
+  std::vector<int> best;
+  double best_cost = 0;
+  for (int first : firsts) {
+    if (!best.empty() && progress.should_stop()) break;
+    std::vector<int> route = nearest_neighbour_route(p, first);
+    const double cost = route_cost(p, route);
+    progress.count();
+    if (best.empty() || cost < best_cost) {
+      best = std::move(route);
+      best_cost = cost;
+      progress.improved(cost);
+    }
+  }
+  normalise_route(p, best);
+  return progress.finish(std::move(best), best_cost);
+}
+
+}  // namespace pickopt::solvers
