@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   pickopt::cli::add_fk_command(app, out);
   pickopt::cli::add_ik_command(app, out);
   pickopt::cli::add_workspace_command(app, out);
+  pickopt::cli::add_calibrate_command(app, out);
+  pickopt::cli::add_transform_command(app, out);
+  pickopt::cli::add_handeye_command(app, out);
   pickopt::cli::add_solve_command(app, out);
   pickopt::cli::add_solvers_command(app, out);
   pickopt::cli::add_bench_command(app, out);

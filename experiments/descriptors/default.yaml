@@ -13,6 +13,6 @@ seed: 1
 reference: proven optimum
 entries:
   - {label: random traversal, solver: random, runs: 10}
-  - {label: SA (Zhang defaults), solver: sa, runs: 10, set: {ts: 3000, tf: 0.02, alpha: 0.99, m: 150}}
+  - {label: SA (Zhang defaults), solver: sa, runs: 10, set: {Ts: 3000, Tf: 0.02, alpha: 0.99, M: 150}}
   - {label: nearest neighbour + local search, solver: ls, runs: 1}
   - {label: proven optimum, solver: bnb, runs: 1}

@@ -168,7 +168,16 @@ ExperimentReport run_experiment(const ExperimentDescriptor& d) {
 
 std::string report_table(const ExperimentReport& r) {
   const bool ref = std::isfinite(r.reference_cost);
+  // Zhang et al. 2024 Tables 2-4 also report the "cooling iteration times" of SA: shown when any run has it.
+  bool cooling = false;
+  for (const auto& s : r.summaries)
+    for (const auto& run : s.runs) cooling = cooling || run.result.metrics.count("cooling_iteration");
+  auto gap_text = [&](double cost) {
+    const double g = 100.0 * (cost - r.reference_cost) / r.reference_cost;
+    return fmt::format("{:.2f}", std::abs(g) < 5e-3 ? 0.0 : g);
+  };
   std::vector<std::string> header{"method", "solver", "runs", "min", "mean", "std", "mean time (ms)"};
+  if (cooling) header.push_back("cooling iter. (mean)");
   if (ref) {
     header.push_back("gap min (%)");
     header.push_back("gap mean (%)");
@@ -180,9 +189,19 @@ std::string report_table(const ExperimentReport& r) {
     std::vector<std::string> row{r.descriptor.entries[i].label, s.solver, std::to_string(s.runs.size()), fmt::format("{:.4f}", s.best_cost),
                                  fmt::format("{:.4f}", s.mean_cost), fmt::format("{:.4f}", s.std_cost),
                                  fmt::format("{:.3f}", 1e3 * s.mean_runtime_s)};
+    if (cooling) {
+      double sum = 0;
+      std::size_t k = 0;
+      for (const auto& run : s.runs)
+        if (auto it = run.result.metrics.find("cooling_iteration"); it != run.result.metrics.end()) {
+          sum += it->second;
+          ++k;
+        }
+      row.push_back(k ? fmt::format("{:.1f}", sum / static_cast<double>(k)) : "");
+    }
     if (ref) {
-      row.push_back(fmt::format("{:.2f}", 100.0 * (s.best_cost - r.reference_cost) / r.reference_cost));
-      row.push_back(fmt::format("{:.2f}", 100.0 * (s.mean_cost - r.reference_cost) / r.reference_cost));
+      row.push_back(gap_text(s.best_cost));
+      row.push_back(gap_text(s.mean_cost));
     }
     row.push_back(s.proven_optimal ? "yes" : "");
     table.row(row);

@@ -53,7 +53,12 @@ class OptionTable {
   OptionTable& real(std::string name, double T::*field, Bound lo, Bound hi, std::string doc) {
     Entry e{name, "real", range_text(lo, hi), doc, {}, {}};
     e.set = [field, lo, hi, name, allowed = e.allowed](T& obj, const std::string& text, const InputError::Where& w) {
-      const double v = parse_finite_double(text, w);
+      double v = 0;
+      try {
+        v = parse_finite_double(text, w);
+      } catch (const InputError&) {
+        throw InputError(w, text, "option '" + name + "' is not a finite number", allowed);
+      }
       if (!in_range(v, lo, hi)) throw InputError(w, text, "option '" + name + "' out of range", allowed);
       obj.*field = v;
     };
@@ -64,7 +69,7 @@ class OptionTable {
   /// An integer option in [lo, hi].
   template <class I>
   OptionTable& integer(std::string name, I T::*field, long long lo, long long hi, std::string doc) {
-    Entry e{name, "integer", "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]", doc, {}, {}};
+    Entry e{name, "integer", integer_range_text(lo, hi), doc, {}, {}};
     e.set = [field, lo, hi, name, allowed = e.allowed](T& obj, const std::string& text, const InputError::Where& w) {
       std::size_t used = 0;
       long long v = 0;
@@ -144,6 +149,14 @@ class OptionTable {
     for (const auto& e : entries_)
       if (e.name == key) return &e;
     return nullptr;
+  }
+  static std::string integer_range_text(long long lo, long long hi) {
+    std::string s("[");  // appended piecewise: GCC 12 warns falsely (-Wrestrict, PR 105329) on operator+ chains
+    s.append(std::to_string(lo));
+    s.append(", ");
+    s.append(std::to_string(hi));
+    s.append("]");
+    return s;
   }
   static bool in_range(double v, Bound lo, Bound hi) {
     const bool above = lo.inclusive ? v >= lo.value : v > lo.value;
