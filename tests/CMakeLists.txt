@@ -9,12 +9,12 @@ function(pickopt_test_suite folder)
   add_executable(test_${folder} ${srcs})
   target_link_libraries(test_${folder} PRIVATE ${PT_DEPS} pickopt_test_support GTest::gtest_main GTest::gmock)
   pickopt_warnings(test_${folder})
-  set(env "PICKOPT_SHARED_DATA=${PICKOPT_SHARED_DATA_DIR}")
   if(folder STREQUAL "experiments" OR folder STREQUAL "calibration")
-    # CLI tests run the built executable; only these suites depend on it.
-    set(env "${env};PICKOPT_EXE=$<TARGET_FILE:pickopt>")
+    # CLI tests run the built executable (tests/support/pickopt_test.hpp); only these suites depend on it.
+    target_compile_definitions(test_${folder} PRIVATE PICKOPT_EXE_PATH="$<TARGET_FILE:pickopt>")
   endif()
-  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${env}")
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "PICKOPT_SHARED_DATA=${PICKOPT_SHARED_DATA_DIR}")
 endfunction()
 
 add_library(pickopt_test_support INTERFACE)

@@ -54,11 +54,18 @@ struct CommandResult {
   std::string err;
 };
 
-/// Run the built pickopt executable (PICKOPT_EXE) with shell-quoted arguments.
+/// Run the built pickopt executable (env PICKOPT_EXE, else the path CMake compiled in) with shell-quoted
+/// arguments.
 inline CommandResult run_pickopt(const std::vector<std::string>& args) {
   const char* exe = std::getenv("PICKOPT_EXE");
+#ifdef PICKOPT_EXE_PATH
+  if (!exe) exe = PICKOPT_EXE_PATH;
+#endif
   CommandResult r;
-  if (!exe) return r;
+  if (!exe) {
+    ADD_FAILURE() << "run_pickopt: no pickopt executable configured";
+    return r;
+  }
   const auto tmp = std::filesystem::temp_directory_path() /
                    ("pickopt_err_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
                     std::to_string(reinterpret_cast<std::uintptr_t>(&r)));
