@@ -1,6 +1,8 @@
 // pickopt handeye: pose-pair hand–eye calibration (AX = XB / AX = ZB), see calibration/handeye.hpp.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "pickopt/calibration/handeye.hpp"
 #include "pickopt/calibration/handeye_io.hpp"
 #include "pickopt/core/errors.hpp"

@@ -1,4 +1,5 @@
 // Rated-power joint weights (Ma et al. 2023 Table 3) and rotor life angles (section 6).
+#include "pickopt/core/errors.hpp"
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt_test.hpp"

@@ -294,7 +294,7 @@ TEST(Heuristics, BadOptionsNameTheKeyAndTheAllowedRange) {
   expect_option_error("sa", {"Ts=0.01"}, "Ts", "Ts > Tf");
   expect_option_error("sa", {"Tf=3000"}, "Ts", "Ts > Tf");
   expect_option_error("sa", {"M=0"}, "M", "[1, ");
-  expect_option_error("sa", {"Ts=hot"}, "Ts", "finite decimal number");  // real parsing is core's (options.hpp)
+  expect_option_error("sa", {"Ts=hot"}, "Ts", "(0, inf)");  // a non-number names the allowed range
   expect_option_error("sa", {"M=many"}, "M", "[1, 1000000000]");
   expect_option_error("sa", {"temperature=5"}, "temperature", "Ts, Tf, alpha, M");
   expect_option_error("sa", {"polish=3opt"}, "polish", "none|2opt|oropt|ls");
