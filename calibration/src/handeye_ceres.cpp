@@ -53,9 +53,6 @@ ceres::LossFunction* make_loss(const std::string& name, double scale) {
 
 }  // namespace
 
-// GCC 12 reports a false -Wrestrict inside std::string operator+ once OptionTable::integer is inlined here (GCC PR 105329).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 const OptionTable<CeresRefinement::Options>& CeresRefinement::options_table() {
   using T = OptionTable<Options>;
   static const T t = [] {
@@ -73,7 +70,6 @@ const OptionTable<CeresRefinement::Options>& CeresRefinement::options_table() {
   }();
   return t;
 }
-#pragma GCC diagnostic pop
 
 HandEyeEstimate CeresRefinement::estimate(const HandEyeProblem& problem, const std::vector<bool>& use) const {
   HandEyeEstimate start = options.init == "shah" ? Shah{}.estimate(problem, use) : ParkMartin{}.estimate(problem, use);

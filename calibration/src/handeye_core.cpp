@@ -191,9 +191,6 @@ Eigen::Vector3d solve_translation_axxb(const std::vector<RelativeMotion>& motion
   return svd.solve(rhs);
 }
 
-// GCC 12 reports a false -Wrestrict inside std::string operator+ once OptionTable::integer is inlined here (GCC PR 105329).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 const OptionTable<HandEyeOptions>& handeye_options_table() {
   using T = OptionTable<HandEyeOptions>;
   static const T table = [] {
@@ -210,7 +207,6 @@ const OptionTable<HandEyeOptions>& handeye_options_table() {
   }();
   return table;
 }
-#pragma GCC diagnostic pop
 
 std::vector<HandEyeMethodInfo> handeye_methods() {
   std::vector<HandEyeMethodInfo> out;

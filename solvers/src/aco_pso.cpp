@@ -7,16 +7,11 @@
 //     plus, on each edge of such a route, the deposit all ants would leave on it (ants * Q / L).
 //  3. Ant System stage: transition rule eq. (4) with eta = 1/d, evaporation and Q/L deposits eqs. (5)-(6).
 // Pheromone is directional (tau(i,j) != tau(j,i)) on asymmetric costs; on symmetric costs deposits go both ways.
-// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<AcoPsoOptions>::integer
-// (GCC PR 105329); the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "pickopt/solvers/heuristics.hpp"
-#pragma GCC diagnostic pop
 
 namespace pickopt::solvers {
 

@@ -2,10 +2,7 @@
 //   dp[S][j] = min_{i in S \ {j}} dp[S \ {j}][i] + c(i, j),  dp[{j}][j] = c(origin, j),
 // with the origin the fixed start (or node 0 of a closed tour); an open path with a free start and a fixed
 // end is solved backwards from its end on the transposed costs; a free start and free end has no origin.
-// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
 // the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <fmt/format.h>
 
 #include <cmath>
@@ -14,7 +11,6 @@
 #include "pickopt/core/errors.hpp"
 #include "pickopt/solvers/bounds.hpp"
 #include "pickopt/solvers/exact.hpp"
-#pragma GCC diagnostic pop
 
 namespace pickopt::solvers {
 namespace {

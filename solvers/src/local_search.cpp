@@ -3,10 +3,7 @@
 // Every move is evaluated by its exact cost change; on asymmetric costs a reversal also re-costs the
 // reversed segment's own edges, in O(1) from prefix sums of the forward and backward edge costs
 // (refreshed in O(n) after each applied move, which is rare compared with evaluations).
-// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
 // the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include "pickopt/solvers/local_search.hpp"
 
 #include <algorithm>
@@ -16,7 +13,6 @@
 #include <stdexcept>
 
 #include "pickopt/solvers/heuristics.hpp"
-#pragma GCC diagnostic pop
 
 namespace pickopt::solvers {
 

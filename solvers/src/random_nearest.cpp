@@ -1,13 +1,9 @@
 // `random` (random traversal baseline) and `nearest` (nearest neighbour). Each counts one evaluation per
 // complete route it builds.
-// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
 // the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <algorithm>
 
 #include "pickopt/solvers/heuristics.hpp"
-#pragma GCC diagnostic pop
 
 namespace pickopt::solvers {
 

@@ -3,16 +3,12 @@
 // from Ts until T < Tf. The route is an array; on a closed tour every position moves and neighbours wrap
 // (Zhang's encoding), on an open path a fixed start/end stays put. Each move is scored by its cost change
 // from the few edges it touches, never by recomputing the route.
-// GCC 12 reports a false -Wrestrict inside std::string operator+ in OptionTable<...>::integer (GCC PR 105329);
 // the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <cmath>
 #include <limits>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/solvers/heuristics.hpp"
-#pragma GCC diagnostic pop
 
 namespace pickopt::solvers {
 

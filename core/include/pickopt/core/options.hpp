@@ -165,7 +165,12 @@ class OptionTable {
   }
   static std::string range_text(Bound lo, Bound hi) {
     auto num = [](double v) { return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : format_number(v); };
-    return std::string(lo.inclusive ? "[" : "(") + num(lo.value) + ", " + num(hi.value) + (hi.inclusive ? "]" : ")");
+    std::string s(lo.inclusive ? "[" : "(");
+    s.append(num(lo.value));
+    s.append(", ");
+    s.append(num(hi.value));
+    s.append(hi.inclusive ? "]" : ")");
+    return s;
   }
   std::vector<Entry> entries_;
 };
