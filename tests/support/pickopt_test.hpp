@@ -13,9 +13,12 @@
 
 namespace pickopt::test {
 
-/// ../shared/data as configured by CMake (PICKOPT_SHARED_DATA); empty when absent.
+/// A file of ../shared/data (env PICKOPT_SHARED_DATA, else the folder CMake configured); empty when absent.
 inline std::string shared_data(const std::string& relative) {
   const char* dir = std::getenv("PICKOPT_SHARED_DATA");
+#ifdef PICKOPT_SHARED_DATA_DIR
+  if (!dir) dir = PICKOPT_SHARED_DATA_DIR;
+#endif
   if (!dir) return {};
   const std::filesystem::path p = std::filesystem::path(dir) / relative;
   return std::filesystem::exists(p) ? p.string() : std::string{};
