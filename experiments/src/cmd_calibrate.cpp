@@ -205,7 +205,8 @@ void add_calibrate_command(CLI::App& app, Output& out) {
 }
 
 void add_transform_command(CLI::App& app, Output& out) {
-  auto* sub = app.add_subcommand("transform", "map camera points or pixel+depth rows to the robot base frame");
+  auto* sub = app.add_subcommand(
+      "transform", "map camera points or pixel+depth rows to the robot base frame (CSV cx,cy,cz,bx,by,bz, or json)");
   static std::string calibration_file, points_file, intrinsics_file, units = "m", out_file;
   static bool pixel_depth = false;
   static Format format = Format::Table;
