@@ -1,7 +1,4 @@
 // ipopt: min Σ‖A p_c + t − p_b‖² s.t. AᵀA = I with Ipopt (TNLP, exact gradient, Jacobian and Hessian).
-// GCC 12 reports a false -Wrestrict inside std::string concatenation inlined from OptionTable::integer
-// (GCC bug 105329); it is silenced for this translation unit only.
-#pragma GCC diagnostic ignored "-Wrestrict"
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>

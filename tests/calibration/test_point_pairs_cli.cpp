@@ -27,13 +27,6 @@ using test::run_pickopt;
 class CalibrateCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::getenv("PICKOPT_EXE")) {
-      // Not given: use the pickopt of the same build tree (build/tests/test_calibration -> build/experiments/pickopt).
-      const fs::path sibling = fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "experiments" / "pickopt";
-      ::setenv("PICKOPT_EXE", sibling.c_str(), 0);
-    }
-    ASSERT_TRUE(fs::exists(std::getenv("PICKOPT_EXE")))
-        << std::getenv("PICKOPT_EXE") << " does not exist: build the pickopt target first";
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() / fmt::format("pickopt_calibrate_cli_{}_{}", info->name(), ::getpid());
     fs::create_directories(dir_);
