@@ -454,3 +454,37 @@ TEST(IkAnalytic, DispatcherUsesTheClosedForm) {
 
 }  // namespace
 }  // namespace pickopt
+
+namespace pickopt {
+namespace {
+
+// Zhang et al. 2024: pick the branch "according to the size of the angle spinor" — the closest under a
+// weighted joint metric.
+TEST(IkChoice, ClosestSolutionUnderTheWeightedJointMetric) {
+  JointVector a(3), b(3), ref(3), w(3);
+  a << 0.0, 0.0, 1.0;
+  b << 0.5, 0.0, 0.0;
+  ref << 0.0, 0.0, 0.0;
+  w << 1.0, 1.0, 1.0;
+  EXPECT_DOUBLE_EQ(weighted_joint_distance(a, ref, w), 1.0);
+  EXPECT_EQ(closest_solution({a, b}, ref, w), 1);  // |0.5| < |1.0|
+  w << 3.0, 1.0, 0.1;                               // a heavy joint 1 makes moving it expensive
+  EXPECT_DOUBLE_EQ(weighted_joint_distance(b, ref, w), 1.5);
+  EXPECT_EQ(closest_solution({a, b}, ref, w), 0);
+  EXPECT_EQ(closest_solution({}, ref, w), -1);
+  EXPECT_THROW(weighted_joint_distance(a, ref, JointVector::Ones(2)), InputError);
+}
+
+TEST(IkChoice, TheGeneratingConfigurationIsTheClosestBranchToItself) {
+  const RobotModel r = load_robot("aubo_i5");
+  JointVector q(6);
+  q << 0.3, -0.7, 1.1, 0.4, -0.9, 0.2;
+  const IkResult res = ik(r, fk(r, q));
+  ASSERT_FALSE(res.solutions.empty());
+  const int k = closest_solution(res.solutions, q, JointVector::Ones(6));
+  ASSERT_GE(k, 0);
+  EXPECT_LT((res.solutions[static_cast<std::size_t>(k)] - q).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace pickopt

@@ -230,7 +230,8 @@ class TsplibQuality : public ::testing::TestWithParam<TsplibCase> {};
 
 // Gaps measured with seed 1 (Release build): ls from nearest neighbour att48 2.62 %, eil51 0.47 %,
 // berlin52 4.12 %, kroA100 2.52 %; sa at defaults + ls polish berlin52 0.00 %, eil51 2.58 %;
-// aco-pso at defaults eil51 6.34 %; ls with 2000 kicks kroA100 0.00 % (40 ms).
+// aco-pso at defaults eil51 6.34 %; ls with 2000 kicks kroA100 0.00 % (40 ms); ls with 1000 kicks kroA200
+// 0.03 %, a280 0.93 %; plain ls a280 5.70 %.
 TEST_P(TsplibQuality, StaysWithinTheStatedGap) {
   const TsplibCase c = GetParam();
   PICKOPT_REQUIRE_DATA(path, std::string("tsplib/") + c.name + ".tsp");
@@ -249,7 +250,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(TsplibCase{"att48", "ls", {}, 0.10}, TsplibCase{"eil51", "ls", {}, 0.10},
                       TsplibCase{"berlin52", "ls", {}, 0.10}, TsplibCase{"kroA100", "ls", {}, 0.10},
                       TsplibCase{"berlin52", "sa", {"polish=ls"}, 0.05}, TsplibCase{"eil51", "sa", {"polish=ls"}, 0.05},
-                      TsplibCase{"eil51", "aco-pso", {}, 0.10}, TsplibCase{"kroA100", "ls", {"kicks=2000"}, 0.01}),
+                      TsplibCase{"eil51", "aco-pso", {}, 0.10}, TsplibCase{"kroA100", "ls", {"kicks=2000"}, 0.01},
+                      TsplibCase{"kroA200", "ls", {"kicks=1000"}, 0.005}, TsplibCase{"a280", "ls", {"kicks=1000"}, 0.02},
+                      TsplibCase{"a280", "ls", {}, 0.10}),
     [](const auto& tp) {
       std::string s = std::string(tp.param.solver) + "_" + tp.param.name + (tp.param.settings.empty() ? "" : "_set");
       for (char& ch : s)
