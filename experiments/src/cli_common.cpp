@@ -52,13 +52,15 @@ std::string Table::str() const {
   for (const auto& r : rows_) grow(r);
   std::ostringstream os;
   auto emit = [&](const std::vector<std::string>& r) {
+    std::string line;
     for (std::size_t i = 0; i < width.size(); ++i) {
       const std::string cell = i < r.size() ? r[i] : "";
-      os << (i ? "  " : "");
-      if (i == 0) os << cell << std::string(width[i] - cell.size(), ' ');
-      else os << std::string(width[i] - cell.size(), ' ') << cell;
+      if (i) line += "  ";
+      if (i == 0) line += cell + std::string(width[i] - cell.size(), ' ');
+      else line += std::string(width[i] - cell.size(), ' ') + cell;
     }
-    os << "\n";
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    os << line << "\n";
   };
   emit(header_);
   std::size_t total = 0;
