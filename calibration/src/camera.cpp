@@ -5,11 +5,10 @@
 
 #include <Eigen/LU>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 #include "pickopt/core/options.hpp"
 
 namespace pickopt::calibration {
@@ -163,11 +162,7 @@ CameraIntrinsics intrinsics_from_yaml(const std::string& yaml_text, const std::s
 }
 
 CameraIntrinsics load_intrinsics(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, path, "cannot open camera intrinsics file", "a readable YAML file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return intrinsics_from_yaml(ss.str(), path);
+  return intrinsics_from_yaml(read_text_file(path, "camera intrinsics file", "a readable YAML file", ""), path);
 }
 
 }  // namespace pickopt::calibration

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "pickopt/calibration/handeye_io.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt::calibration {
 namespace {
@@ -25,18 +26,6 @@ std::string read_text(const std::string& path) {
   std::ostringstream os;
   os << is.rdbuf();
   return os.str();
-}
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
 }
 
 /// A checked rigid transform from a row-major 4x4; the rotation is re-projected onto SO(3) after the check.
@@ -190,15 +179,11 @@ CsvRows read_csv(const std::string& path) {
     ++line_no;
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) cells.push_back(trim(cell));
-    if (line.back() == ',') cells.emplace_back();
+    const std::vector<std::string> cells = split_trimmed(line, ',');
     const bool first = out.rows.empty() && out.header.empty();
     if (first && !cells.empty() && !cells[0].empty() &&
         (std::isalpha(static_cast<unsigned char>(cells[0][0])) || cells[0][0] == '_')) {
-      for (auto& h : cells) out.header.push_back(lower(h));
+      for (auto& h : cells) out.header.push_back(to_lower(h));
       width = cells.size();
       continue;
     }
@@ -261,7 +246,7 @@ std::vector<Eigen::Isometry3d> read_stream(const std::string& path) {
 }  // namespace
 
 PoseFileFormat detect_pose_file_format(const std::string& path) {
-  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  const std::string ext = to_lower(std::filesystem::path(path).extension().string());
   if (ext == ".json") return PoseFileFormat::MoveItJson;
   if (ext == ".yml" || ext == ".yaml") return PoseFileFormat::OpenCvYaml;
   if (ext == ".csv" || ext == ".txt") return PoseFileFormat::Csv;

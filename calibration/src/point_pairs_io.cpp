@@ -5,36 +5,15 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "pickopt/calibration/point_pairs.hpp"
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/options.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt::calibration {
 namespace {
-
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream is(line);
-  while (std::getline(is, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 bool looks_numeric(const std::string& cell) {
   if (cell.empty()) return false;
@@ -77,7 +56,7 @@ Table read_table(const std::string& text, const std::string& source, const std::
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
     t.last_line = line_no;
-    const auto cells = split_cells(line);
+    const auto cells = split_trimmed(line, ',');
     if (first) {
       first = false;
       const bool any_numeric = std::any_of(cells.begin(), cells.end(), looks_numeric);
@@ -90,7 +69,7 @@ Table read_table(const std::string& text, const std::string& source, const std::
           bool ok = true;
           std::vector<int> seen(width, 0);
           for (std::size_t c = 0; c < width && ok; ++c) {
-            const auto it = std::find(layouts[l].begin(), layouts[l].end(), lower(cells[c]));
+            const auto it = std::find(layouts[l].begin(), layouts[l].end(), to_lower(cells[c]));
             if (it == layouts[l].end()) ok = false;
             else {
               map[c] = static_cast<std::size_t>(it - layouts[l].begin());
@@ -123,14 +102,6 @@ Table read_table(const std::string& text, const std::string& source, const std::
     t.lines.push_back(line_no);
   }
   return t;
-}
-
-std::string slurp(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, ""}, path, "cannot open " + what + " file", "a readable CSV file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 double rms_spread(const Eigen::Matrix3Xd& p) {
@@ -228,7 +199,7 @@ PointPairs parse_point_pairs(const std::string& csv_text, const std::string& sou
 }
 
 PointPairs read_point_pairs(const std::string& path, LengthUnit unit) {
-  return parse_point_pairs(slurp(path, "point-pair"), path, unit);
+  return parse_point_pairs(read_text_file(path, "point-pair file", "a readable CSV file", ""), path, unit);
 }
 
 CameraRows parse_camera_rows(const std::string& csv_text, const std::string& source, LengthUnit unit,
@@ -259,7 +230,7 @@ CameraRows parse_camera_rows(const std::string& csv_text, const std::string& sou
 }
 
 CameraRows read_camera_rows(const std::string& path, LengthUnit unit, CameraRows::Kind headerless) {
-  return parse_camera_rows(slurp(path, "camera-point"), path, unit, headerless);
+  return parse_camera_rows(read_text_file(path, "camera-point file", "a readable CSV file", ""), path, unit, headerless);
 }
 
 SyntheticPairs make_synthetic_pairs(const SyntheticPairsSpec& spec, Rng& rng) {

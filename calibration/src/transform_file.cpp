@@ -4,10 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt::calibration {
 namespace {
@@ -113,11 +112,7 @@ StaticTransform static_transform_from_yaml(const std::string& text, const std::s
 }
 
 StaticTransform load_static_transform(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, path, "cannot open calibration file", "a YAML file written by pickopt calibrate");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return static_transform_from_yaml(ss.str(), path);
+  return static_transform_from_yaml(read_text_file(path, "calibration file", "a YAML file written by pickopt calibrate", ""), path);
 }
 
 }  // namespace pickopt::calibration

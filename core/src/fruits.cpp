@@ -3,63 +3,17 @@
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/rng.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt {
 namespace {
 
 const char* const kHeaderAllowed = "header id,x,y,z or id,x,y,z,mass_g";
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
-  return out;
-}
-
-/// Lines without their terminators (\n, \r\n or \r), numbered from 1.
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::string cur;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n' || c == '\r') {
-      lines.push_back(cur);
-      cur.clear();
-      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) lines.push_back(cur);
-  return lines;
-}
 
 std::string shortest(double v) {
   char buf[64];
@@ -80,12 +34,12 @@ std::vector<Fruit> parse_fruits_csv(const std::string& text_in, const std::strin
   if (i == lines.size()) throw InputError({source, 1, "header"}, "", "empty file", kHeaderAllowed);
 
   const int header_line = static_cast<int>(i) + 1;
-  const auto header = split_fields(lines[i]);
+  const auto header = split_trimmed(lines[i], ',');
   if (header.size() != 4 && header.size() != 5)
     throw InputError({source, header_line, "header"}, trim(lines[i]),
                      "wrong header: " + std::to_string(header.size()) + " columns", kHeaderAllowed);
   for (std::size_t c = 0; c < header.size(); ++c)
-    if (lower(header[c]) != names[c])
+    if (to_lower(header[c]) != names[c])
       throw InputError({source, header_line, "header"}, header[c],
                        "wrong header: column " + std::to_string(c + 1) + " must be '" + names[c] + "'", kHeaderAllowed);
   const bool with_mass = header.size() == 5;
@@ -95,7 +49,7 @@ std::vector<Fruit> parse_fruits_csv(const std::string& text_in, const std::strin
   for (++i; i < lines.size(); ++i) {
     if (trim(lines[i]).empty()) continue;
     const int line = static_cast<int>(i) + 1;
-    const auto f = split_fields(lines[i]);
+    const auto f = split_trimmed(lines[i], ',');
     if (f.size() != header.size())
       throw InputError({source, line, "columns"}, std::to_string(f.size()) + " columns",
                        "wrong column count", std::to_string(header.size()) + " columns as in the header");
@@ -121,14 +75,7 @@ std::vector<Fruit> parse_fruits_csv(const std::string& text_in, const std::strin
 }
 
 std::vector<Fruit> read_fruits_csv(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError({path, 0, "file"}, path, "is a directory, not a fruit CSV file", "a readable CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, "file"}, path, "cannot open fruit CSV file", "a readable CSV file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_fruits_csv(ss.str(), path);
+  return parse_fruits_csv(read_text_file(path, "fruit CSV file", "a readable CSV file"), path);
 }
 
 std::string format_fruits_csv(const std::vector<Fruit>& fruits, bool with_mass) {

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 #include "pickopt/core/robot_io.hpp"
 
 namespace pickopt::embedded {
@@ -153,11 +152,7 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
 }
 
 RobotModel load_robot_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, path, "cannot open robot description file", "a readable YAML file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return robot_from_yaml(ss.str(), path);
+  return robot_from_yaml(read_text_file(path, "robot description file", "a readable YAML file", ""), path);
 }
 
 std::vector<std::string> shipped_robot_names() {

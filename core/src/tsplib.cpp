@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt {
 namespace {
@@ -83,35 +82,6 @@ class TsplibCoordCost final : public CostModel {
 
 // ---------------------------------------------------------------- text helpers
 
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::string cur;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n' || c == '\r') {
-      lines.push_back(cur);
-      cur.clear();
-      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) lines.push_back(cur);
-  return lines;
-}
-
 std::vector<std::string> split_ws(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream is(s);
@@ -158,7 +128,7 @@ KeyLine split_key(const std::string& trimmed) {
   KeyLine k;
   std::size_t i = 0;
   while (i < trimmed.size() && trimmed[i] != ':' && !std::isspace(static_cast<unsigned char>(trimmed[i]))) ++i;
-  k.key = upper(trimmed.substr(0, i));
+  k.key = to_upper(trimmed.substr(0, i));
   const std::size_t colon = trimmed.find(':', i);
   const std::string between = trim(trimmed.substr(i, colon == std::string::npos ? std::string::npos : colon - i));
   if (colon != std::string::npos && between.empty()) {
@@ -168,17 +138,6 @@ KeyLine split_key(const std::string& trimmed) {
     k.value = trim(trimmed.substr(i));
   }
   return k;
-}
-
-std::string read_whole_file(const std::string& path, const std::string& what, const std::string& allowed) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError({path, 0, "file"}, path, "is a directory, not a " + what, allowed);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, "file"}, path, "cannot open " + what, allowed);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // ---------------------------------------------------------------- .tsp parser
@@ -311,7 +270,7 @@ class TspParser {
       throw InputError(at(line, k.key), k.value, "keyword repeated (first on line " + std::to_string(key_line_[k.key]) + ")",
                        "each keyword once");
     key_line_[k.key] = line;
-    const std::string v = upper(k.value);
+    const std::string v = to_upper(k.value);
     if (k.key == "NAME") {
       name_ = k.value;
     } else if (k.key == "TYPE") {
@@ -347,7 +306,7 @@ class TspParser {
   }
 
   bool is_keyword(const std::string& tok) const {
-    const std::string u = upper(tok);
+    const std::string u = to_upper(tok);
     std::string key = u.substr(0, u.find(':'));
     return key == "EOF" || contains(kHeaderKeys, key) || contains(kSections, key) ||
            (key.size() > 8 && key.compare(key.size() - 8, 8, "_SECTION") == 0);
@@ -603,7 +562,7 @@ std::vector<int> parse_tour_text(const std::string& text, const std::string& sou
     if (!k.has_colon) throw InputError({source, line, k.key}, t, "expected `" + k.key + " : value`", "KEY : value or KEY: value");
     if (have_tour && k.key == "DIMENSION")
       throw InputError({source, line, k.key}, k.value, "DIMENSION after TOUR_SECTION", "DIMENSION before TOUR_SECTION");
-    if (k.key == "TYPE" && upper(k.value) != "TOUR")
+    if (k.key == "TYPE" && to_upper(k.value) != "TOUR")
       throw InputError({source, line, k.key}, k.value, "not a tour file", "TYPE : TOUR");
     if (k.key == "DIMENSION") {
       long long d = 0;
@@ -651,7 +610,7 @@ double tsplib_geo(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 
 std::shared_ptr<const CostModel> make_tsplib_cost(const std::string& edge_weight_type, std::vector<Eigen::Vector2d> coords) {
   Metric m{};
-  const std::string t = upper(edge_weight_type);
+  const std::string t = to_upper(edge_weight_type);
   if (!metric_of(t, m))
     throw InputError({"option", 0, "EDGE_WEIGHT_TYPE"}, edge_weight_type, "not a TSPLIB coordinate distance",
                      "EUC_2D, CEIL_2D, ATT, GEO");
@@ -661,7 +620,7 @@ std::shared_ptr<const CostModel> make_tsplib_cost(const std::string& edge_weight
 TsplibInstance parse_tsplib(const std::string& text, const std::string& source) { return TspParser(text, source).run(); }
 
 TsplibInstance read_tsplib(const std::string& path) {
-  return parse_tsplib(read_whole_file(path, "TSPLIB file", "an existing readable .tsp file"), path);
+  return parse_tsplib(read_text_file(path, "TSPLIB file", "an existing readable .tsp file"), path);
 }
 
 std::string format_tsplib_tour(const std::string& name, const std::vector<int>& order, double length) {
@@ -687,7 +646,7 @@ std::string format_tsplib_tour(const std::string& name, const std::vector<int>& 
 std::vector<int> parse_tsplib_tour(const std::string& text, const std::string& source) { return parse_tour_text(text, source); }
 
 std::vector<int> read_tsplib_tour(const std::string& path) {
-  return parse_tsplib_tour(read_whole_file(path, "TSPLIB tour file", "an existing readable .tour file"), path);
+  return parse_tsplib_tour(read_text_file(path, "TSPLIB tour file", "an existing readable .tour file"), path);
 }
 
 }  // namespace pickopt

@@ -11,11 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 #include "pickopt/core/robot_io.hpp"
 
 namespace pickopt {
@@ -84,13 +83,10 @@ std::string joint_type_name(int type) {
 }  // namespace
 
 RobotModel load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, "file"}, path, "cannot open URDF file", "a readable URDF (XML) file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_text_file(path, "URDF file", "a readable URDF (XML) file");
 
   std::string parse_errors;
-  const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(ss.str(), parse_errors);
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(text, parse_errors);
   if (!model)
     throw InputError({path, 0, "robot"}, "", "URDF parse error: " + (parse_errors.empty() ? "urdfdom rejected the file" : parse_errors),
                      "a well-formed URDF document with one <robot> root");

@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 #include "pickopt/experiments/cli.hpp"
 
 namespace pickopt::embedded {
@@ -141,11 +140,7 @@ ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::s
 }
 
 ExperimentDescriptor load_descriptor(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, path, "cannot open experiment descriptor", "a readable YAML file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_descriptor(ss.str(), path, std::filesystem::path(path).parent_path().string().empty() ? "." : std::filesystem::path(path).parent_path().string());
+  return parse_descriptor(read_text_file(path, "experiment descriptor", "a readable YAML file", ""), path, std::filesystem::path(path).parent_path().string().empty() ? "." : std::filesystem::path(path).parent_path().string());
 }
 
 ExperimentDescriptor default_descriptor() {

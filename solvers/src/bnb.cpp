@@ -203,62 +203,6 @@ void symmetric_search(Search& s, TreeSpace space, const AscentResult& root, cons
 // ---------------------------------------------------------------------------------------------------------
 // Asymmetric: assignment bounds
 
-/// Re-solve an assignment after arcs were excluded: rows whose arc was excluded are re-augmented from the
-/// parent's duals (they stay feasible, since excluding arcs only removes dual constraints).
-Assignment reassign(const ClosedTourForm& f, const EdgeStates& st, const Assignment& parent) {
-  const int n = f.n;
-  std::vector<double> u(uz(n) + 1, 0.0), v(uz(n) + 1, 0.0), minv(uz(n) + 1);
-  std::vector<int> p(uz(n) + 1, 0), way(uz(n) + 1, 0);  // p[col] = row (1-based), 0 = unmatched
-  std::vector<char> used(uz(n) + 1);
-  std::vector<int> free_rows;
-  for (int i = 0; i < n; ++i) {
-    u[uz(i) + 1] = parent.u[uz(i)];
-    v[uz(i) + 1] = parent.v[uz(i)];
-    const int j = parent.succ[uz(i)];
-    if (st[idx(i, j, n)] == kExcluded) free_rows.push_back(i + 1);
-    else p[uz(j) + 1] = i + 1;
-  }
-  for (int i : free_rows) {
-    p[0] = i;
-    int j0 = 0;
-    std::fill(minv.begin(), minv.end(), kInf);
-    std::fill(used.begin(), used.end(), 0);
-    do {
-      used[uz(j0)] = 1;
-      const int i0 = p[uz(j0)];
-      double delta = kInf;
-      int j1 = -1;
-      for (int j = 1; j <= n; ++j) {
-        if (used[uz(j)]) continue;
-        if (st[idx(i0 - 1, j - 1, n)] != kExcluded) {
-          const double cur = f.at(i0 - 1, j - 1) - u[uz(i0)] - v[uz(j)];
-          if (cur < minv[uz(j)]) minv[uz(j)] = cur, way[uz(j)] = j0;
-        }
-        if (minv[uz(j)] < delta) delta = minv[uz(j)], j1 = j;
-      }
-      if (j1 < 0) return {};
-      for (int j = 0; j <= n; ++j) {
-        if (used[uz(j)]) u[uz(p[uz(j)])] += delta, v[uz(j)] -= delta;
-        else minv[uz(j)] -= delta;
-      }
-      j0 = j1;
-    } while (p[uz(j0)] != 0);
-    do {
-      const int j1 = way[uz(j0)];
-      p[uz(j0)] = p[uz(j1)];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  Assignment a;
-  a.feasible = true;
-  a.succ.assign(uz(n), -1);
-  for (int j = 1; j <= n; ++j) a.succ[uz(p[uz(j)] - 1)] = j - 1;
-  for (int i = 0; i < n; ++i) a.value += f.at(i, a.succ[uz(i)]);
-  a.u.assign(u.begin() + 1, u.end());
-  a.v.assign(v.begin() + 1, v.end());
-  return a;
-}
-
 /// Karp's patching: merge the AP subtours into one tour, each time by the cheapest exchange of two arcs
 /// (a->a', b->b') -> (a->b', b->a') between the largest cycle and another, within the root states.
 std::vector<int> patch(const ClosedTourForm& f, const EdgeStates& root, std::vector<int> succ) {

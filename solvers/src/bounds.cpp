@@ -559,13 +559,17 @@ int eliminate_edges(const ClosedTourForm& f, EdgeStates& st, const AscentResult&
 // ---------------------------------------------------------------------------------------------------------
 // Assignment bound (Hungarian algorithm by shortest augmenting paths, Kuhn 1955 / Munkres 1957)
 
-Assignment solve_assignment(const ClosedTourForm& f, const EdgeStates& st) {
+namespace {
+
+/// Augment each 1-based row of `rows` into the matching p (p[col] = row, 1-based, 0 = unmatched) along a shortest
+/// augmenting path, updating the 1-based duals u, v; false when no augmenting path avoids the excluded arcs.
+bool augment_rows(const ClosedTourForm& f, const EdgeStates& st, const std::vector<int>& rows, std::vector<double>& u,
+                  std::vector<double>& v, std::vector<int>& p) {
   const int n = f.n;
-  Assignment a;
-  std::vector<double> u(uz(n) + 1, 0.0), v(uz(n) + 1, 0.0), minv(uz(n) + 1);
-  std::vector<int> p(uz(n) + 1, 0), way(uz(n) + 1, 0);
+  std::vector<double> minv(uz(n) + 1);
+  std::vector<int> way(uz(n) + 1, 0);
   std::vector<char> used(uz(n) + 1);
-  for (int i = 1; i <= n; ++i) {
+  for (int i : rows) {
     p[0] = i;
     int j0 = 0;
     std::fill(minv.begin(), minv.end(), kInf);
@@ -585,7 +589,7 @@ Assignment solve_assignment(const ClosedTourForm& f, const EdgeStates& st) {
         }
         if (minv[uz(j)] < delta) delta = minv[uz(j)], j1 = j;
       }
-      if (j1 < 0) return a;  // no augmenting path: no assignment avoids the excluded arcs
+      if (j1 < 0) return false;
       for (int j = 0; j <= n; ++j) {
         if (used[uz(j)]) u[uz(p[uz(j)])] += delta, v[uz(j)] -= delta;
         else minv[uz(j)] -= delta;
@@ -598,6 +602,14 @@ Assignment solve_assignment(const ClosedTourForm& f, const EdgeStates& st) {
       j0 = j1;
     } while (j0 != 0);
   }
+  return true;
+}
+
+/// The complete matching p with its duals (1-based, as augment_rows) as a 0-based Assignment.
+Assignment assignment_from(const ClosedTourForm& f, const std::vector<double>& u, const std::vector<double>& v,
+                           const std::vector<int>& p) {
+  const int n = f.n;
+  Assignment a;
   a.feasible = true;
   a.succ.assign(uz(n), -1);
   for (int j = 1; j <= n; ++j) a.succ[uz(p[uz(j)] - 1)] = j - 1;
@@ -605,6 +617,35 @@ Assignment solve_assignment(const ClosedTourForm& f, const EdgeStates& st) {
   a.u.assign(u.begin() + 1, u.end());
   a.v.assign(v.begin() + 1, v.end());
   return a;
+}
+
+}  // namespace
+
+Assignment solve_assignment(const ClosedTourForm& f, const EdgeStates& st) {
+  const int n = f.n;
+  std::vector<double> u(uz(n) + 1, 0.0), v(uz(n) + 1, 0.0);
+  std::vector<int> p(uz(n) + 1, 0);
+  std::vector<int> rows(uz(n));
+  for (int i = 1; i <= n; ++i) rows[uz(i) - 1] = i;
+  // No augmenting path: no assignment avoids the excluded arcs.
+  if (!augment_rows(f, st, rows, u, v, p)) return {};
+  return assignment_from(f, u, v, p);
+}
+
+Assignment reassign(const ClosedTourForm& f, const EdgeStates& st, const Assignment& parent) {
+  const int n = f.n;
+  std::vector<double> u(uz(n) + 1, 0.0), v(uz(n) + 1, 0.0);
+  std::vector<int> p(uz(n) + 1, 0);  // p[col] = row (1-based), 0 = unmatched
+  std::vector<int> free_rows;
+  for (int i = 0; i < n; ++i) {
+    u[uz(i) + 1] = parent.u[uz(i)];
+    v[uz(i) + 1] = parent.v[uz(i)];
+    const int j = parent.succ[uz(i)];
+    if (st[idx(i, j, n)] == kExcluded) free_rows.push_back(i + 1);
+    else p[uz(j) + 1] = i + 1;
+  }
+  if (!augment_rows(f, st, free_rows, u, v, p)) return {};
+  return assignment_from(f, u, v, p);
 }
 
 std::vector<std::vector<int>> cycles_of(const std::vector<int>& succ) {

@@ -17,13 +17,18 @@ const OptionTable<RandomOptions>& RandomOptions::table() {
   return t;
 }
 
-SolverResult RandomSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+namespace {
+
+/// The cheapest of the routes make(0), make(1), ... make(count - 1), one evaluation each; the first route is always
+/// built, the others only while the budget lasts.
+template <class MakeRoute>
+SolverResult best_of_routes(const SequencingProblem& p, const Budget& budget, std::size_t count, MakeRoute make) {
   Progress progress(budget);
   std::vector<int> best;
   double best_cost = 0;
-  for (int s = 0; s < o_.samples; ++s) {
-    if (s > 0 && progress.should_stop()) break;  // the first route is always drawn
-    std::vector<int> route = random_route(p, rng);
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k > 0 && progress.should_stop()) break;
+    std::vector<int> route = make(k);
     const double cost = route_cost(p, route);
     progress.count();
     if (best.empty() || cost < best_cost) {
@@ -34,6 +39,12 @@ SolverResult RandomSolver::solve(const SequencingProblem& p, const Budget& budge
   }
   normalise_route(p, best);
   return progress.finish(std::move(best), best_cost);
+}
+
+}  // namespace
+
+SolverResult RandomSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+  return best_of_routes(p, budget, static_cast<std::size_t>(o_.samples), [&](std::size_t) { return random_route(p, rng); });
 }
 
 const OptionTable<NearestOptions>& NearestOptions::table() {
@@ -47,26 +58,11 @@ const OptionTable<NearestOptions>& NearestOptions::table() {
 }
 
 SolverResult NearestSolver::solve(const SequencingProblem& p, const Budget& budget, Rng&) const {
-  Progress progress(budget);
   const std::vector<int> all = possible_first_nodes(p);
   std::vector<int> firsts;
   const std::size_t want = o_.starts == 0 ? all.size() : std::min(all.size(), static_cast<std::size_t>(o_.starts));
   for (std::size_t k = 0; k < want; ++k) firsts.push_back(all[k * all.size() / want]);
-  std::vector<int> best;
-  double best_cost = 0;
-  for (int first : firsts) {
-    if (!best.empty() && progress.should_stop()) break;
-    std::vector<int> route = nearest_neighbour_route(p, first);
-    const double cost = route_cost(p, route);
-    progress.count();
-    if (best.empty() || cost < best_cost) {
-      best = std::move(route);
-      best_cost = cost;
-      progress.improved(cost);
-    }
-  }
-  normalise_route(p, best);
-  return progress.finish(std::move(best), best_cost);
+  return best_of_routes(p, budget, firsts.size(), [&](std::size_t k) { return nearest_neighbour_route(p, firsts[k]); });
 }
 
 }  // namespace pickopt::solvers

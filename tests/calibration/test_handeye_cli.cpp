@@ -3,9 +3,7 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "pickopt/calibration/handeye.hpp"
 #include "pickopt/calibration/handeye_synthetic.hpp"
@@ -17,20 +15,9 @@ using pickopt::test::run_pickopt;
 
 namespace {
 
-class HandEyeCli : public ::testing::Test {
+class HandEyeCli : public pickopt::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt::format("pickopt_handeye_cli_{}_{}", info->name(), ::getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
+  HandEyeCli() : TempDirTest("pickopt_handeye_cli") {}
 };
 
 std::string cells(const Eigen::Isometry3d& t) {

@@ -3,8 +3,6 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
-#include <unistd.h>
 
 #include "pickopt/calibration/handeye.hpp"
 #include "pickopt/calibration/handeye_io.hpp"
@@ -17,20 +15,9 @@ namespace fs = std::filesystem;
 namespace {
 
 /// A file in a fresh temporary directory, removed with the fixture.
-class TempFiles : public ::testing::Test {
+class TempFiles : public pickopt::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt::format("pickopt_handeye_{}_{}", info->name(), ::getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
+  TempFiles() : TempDirTest("pickopt_handeye") {}
 };
 
 std::string matrix_json(const Eigen::Isometry3d& t) {

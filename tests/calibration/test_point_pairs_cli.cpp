@@ -3,10 +3,8 @@
 #include <gmock/gmock.h>
 #include <fmt/format.h>
 #include <stdlib.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -24,22 +22,9 @@ using ::testing::HasSubstr;
 using test::camera_truth;
 using test::run_pickopt;
 
-class CalibrateCli : public ::testing::Test {
+class CalibrateCli : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt::format("pickopt_calibrate_cli_{}_{}", info->name(), ::getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  CalibrateCli() : TempDirTest("pickopt_calibrate_cli") {}
   /// Synthetic pairs as CSV (`scale` 1000 writes millimetres), with or without the header.
   std::string pairs_csv(const SyntheticPairs& s, double scale = 1.0, bool header = true) {
     std::string text = header ? "cx,cy,cz,bx,by,bz\n" : "";
@@ -49,7 +34,6 @@ class CalibrateCli : public ::testing::Test {
                           scale * s.pairs.base(1, i), scale * s.pairs.base(2, i));
     return text;
   }
-  fs::path dir_;
 };
 
 TEST_F(CalibrateCli, JsonContract) {

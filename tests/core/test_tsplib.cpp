@@ -86,18 +86,10 @@ struct Optimum {
 };
 
 std::map<std::string, Optimum> read_optima(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header name,type,n,optimum
-  std::map<std::string, Optimum> out;
-  while (std::getline(in, line)) {
-    std::istringstream is(line);
-    std::string name, type, n, opt;
-    std::getline(is, name, ',');
-    std::getline(is, type, ',');
-    std::getline(is, n, ',');
-    std::getline(is, opt, ',');
-    if (!name.empty()) out[name] = {type, std::stoul(n), std::stod(opt)};
+  std::map<std::string, Optimum> out;  // header name,type,n,optimum
+  for (const auto& row : test::csv_rows(path)) {
+    const auto& name = row.at("name");
+    if (!name.empty()) out[name] = {row.at("type"), std::stoul(row.at("n")), std::stod(row.at("optimum"))};
   }
   return out;
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/fruits.hpp"
 #include "pickopt/core/rng.hpp"
 #include "pickopt/core/sequencing.hpp"
 #include "pickopt/solvers/solver.hpp"
@@ -68,6 +69,17 @@ inline SequencingProblem random_problem(std::size_t n, bool symmetric, const Rou
   auto model = std::make_shared<MatrixCost>(n, random_cost_matrix(n, symmetric, seed));
   return make_problem(model, std::string(symmetric ? "sym" : "asym") + std::to_string(n) + "-" + rules.name,
                       rules.start, rules.end, rules.end_node);
+}
+
+/// Euclidean fruit distances with a direction-dependent factor in [1, 1.2): nearly symmetric, asymmetric.
+inline SequencingProblem nearly_symmetric(std::size_t n, std::uint64_t seed, int start = -1, EndRule end = EndRule::Closed) {
+  const auto fruits = generate_fruits_disc(n, 0.8, 0.6, seed);
+  Rng rng(seed, 9);
+  std::vector<double> m(n * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i != j) m[i * n + j] = (fruits[i].position_m - fruits[j].position_m).head<2>().norm() * (1.0 + 0.2 * rng.uniform());
+  return make_problem(std::make_shared<MatrixCost>(n, m), "near" + std::to_string(n), start, end);
 }
 
 /// The result is a valid route for `p` (permutation, start/end honoured) and its cost equals route_cost.

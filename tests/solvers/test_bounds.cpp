@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <numeric>
-#include <sstream>
 
 #include "pickopt/core/fruits.hpp"
 #include "pickopt/core/tsplib.hpp"
@@ -19,38 +17,9 @@ namespace {
 using namespace pickopt::solvers;
 using test::all_route_rules;
 using test::brute_force_optimum;
+using test::csv_rows;
+using test::nearly_symmetric;
 using test::random_problem;
-
-/// name -> column -> value for the rows of a CSV with a header.
-std::vector<std::map<std::string, std::string>> csv_rows(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ls(line);
-    std::map<std::string, std::string> row;
-    std::size_t k = 0;
-    for (std::string v; std::getline(ls, v, ',') && k < header.size(); ++k) row[header[k]] = v;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-/// Euclidean fruit distances with a direction-dependent factor in [1, 1.2): nearly symmetric, asymmetric.
-SequencingProblem nearly_symmetric(std::size_t n, std::uint64_t seed, int start = -1, EndRule end = EndRule::Closed) {
-  const auto fruits = generate_fruits_disc(n, 0.8, 0.6, seed);
-  Rng rng(seed, 9);
-  std::vector<double> m(n * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (i != j) m[i * n + j] = (fruits[i].position_m - fruits[j].position_m).head<2>().norm() * (1.0 + 0.2 * rng.uniform());
-  return make_problem(std::make_shared<MatrixCost>(n, m), "near" + std::to_string(n), start, end);
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // lower_bound

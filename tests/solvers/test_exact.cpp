@@ -2,9 +2,7 @@
 // and asymmetric), published TSPLIB optima (closed and open paths), refusals and budget behaviour.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/fruits.hpp"
@@ -22,29 +20,11 @@ using solvers::SolverResult;
 using solvers::Termination;
 using test::all_route_rules;
 using test::brute_force_optimum;
+using test::csv_rows;
+using test::nearly_symmetric;
 using test::is_valid_result;
 using test::random_problem;
 using test::run_builtin;
-
-/// Rows of a CSV with a header, as name -> value maps.
-std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ls(line);
-    std::map<std::string, std::string> row;
-    std::size_t k = 0;
-    for (std::string v; std::getline(ls, v, ',') && k < header.size(); ++k) row[header[k]] = v;
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 SequencingProblem tsplib_problem(const std::string& path, int start = -1, EndRule end = EndRule::Closed, int end_node = -1) {
   const TsplibInstance inst = read_tsplib(path);
@@ -56,17 +36,6 @@ SequencingProblem fruit_problem(std::size_t n, std::uint64_t seed, int start = -
   std::vector<Eigen::Vector3d> pts;
   for (const auto& f : fruits) pts.push_back(f.position_m);
   return make_problem(std::make_shared<EuclideanCost>(pts, 2), "fruits" + std::to_string(n), start, end);
-}
-
-/// Euclidean fruit distances with a direction-dependent factor in [1, 1.2): nearly symmetric, asymmetric.
-SequencingProblem nearly_symmetric(std::size_t n, std::uint64_t seed, int start = -1, EndRule end = EndRule::Closed) {
-  const auto fruits = generate_fruits_disc(n, 0.8, 0.6, seed);
-  Rng rng(seed, 9);
-  std::vector<double> m(n * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (i != j) m[i * n + j] = (fruits[i].position_m - fruits[j].position_m).head<2>().norm() * (1.0 + 0.2 * rng.uniform());
-  return make_problem(std::make_shared<MatrixCost>(n, m), "near" + std::to_string(n), start, end);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -249,7 +218,7 @@ TEST(Bnb, ProvesRandomFruitSets) {
 TEST(Bnb, ReachesPublishedTsplibOptima) {
   PICKOPT_REQUIRE_DATA(csv, "tsplib/optima.csv");
   int proved = 0;
-  for (const auto& row : read_csv(csv)) {
+  for (const auto& row : csv_rows(csv)) {
     if (std::stoi(row.at("n")) > 100) continue;
     PICKOPT_REQUIRE_DATA(file, "tsplib/" + row.at("name") + ".tsp");
     const SequencingProblem p = tsplib_problem(file);
@@ -267,7 +236,7 @@ TEST(Bnb, ReachesPublishedTsplibOptima) {
 TEST(Bnb, ReachesPublishedOpenPathOptima) {
   PICKOPT_REQUIRE_DATA(csv, "tsplib/open_path_optima.csv");
   int proved = 0;
-  for (const auto& row : read_csv(csv)) {
+  for (const auto& row : csv_rows(csv)) {
     const int n = std::stoi(row.at("n"));
     if (n > 100) continue;
     PICKOPT_REQUIRE_DATA(file, "tsplib/" + row.at("name") + ".tsp");

@@ -8,8 +8,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace pickopt::test {
 
@@ -28,6 +34,51 @@ inline std::string shared_data(const std::string& relative) {
 #define PICKOPT_REQUIRE_DATA(var, relative)                                             \
   const std::string var = ::pickopt::test::shared_data(relative);                       \
   if (var.empty()) GTEST_SKIP() << "shared data " << (relative) << " not found; skipped"
+
+/// Rows of a comma-separated file with a header line, as column name -> cell text (no quoting; empty lines skipped).
+inline std::vector<std::map<std::string, std::string>> csv_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    std::size_t k = 0;
+    for (std::string v; std::getline(ls, v, ',') && k < header.size(); ++k) row[header[k]] = v;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// Fixture base: a fresh temporary directory per test, <prefix>_<test name>_<pid> under the system temp folder,
+/// removed after the test; write(name, text) puts a file in it and returns the file's path.
+class TempDirTest : public ::testing::Test {
+ protected:
+  explicit TempDirTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() / (prefix_ + "_" + info->name() + "_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+};
 
 inline ::testing::AssertionResult poses_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double tol) {
   const double dt = (a.translation() - b.translation()).norm();

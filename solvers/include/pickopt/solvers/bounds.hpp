@@ -140,6 +140,9 @@ struct Assignment {
   std::vector<double> u, v;
 };
 Assignment solve_assignment(const ClosedTourForm& form, const EdgeStates& states);
+/// Re-solve `parent` after arcs were excluded: rows whose arc is now excluded are re-augmented from the parent's
+/// duals (they stay feasible, since excluding arcs only removes dual constraints).
+Assignment reassign(const ClosedTourForm& form, const EdgeStates& states, const Assignment& parent);
 /// Cycles of a successor permutation.
 std::vector<std::vector<int>> cycles_of(const std::vector<int>& succ);
 
