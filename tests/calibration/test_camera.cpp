@@ -136,7 +136,7 @@ TEST(IntrinsicsYaml, BadKeysAndValuesNameLineAndKey) {
 }
 
 TEST(IntrinsicsYaml, MissingFileIsAnInputError) {
-  EXPECT_THROW(load_intrinsics("/nonexistent/cam.yaml"), InputError);
+  EXPECT_THROW(load_intrinsics("no_such_dir/cam.yaml"), InputError);
 }
 
 }  // namespace

@@ -117,7 +117,7 @@ TEST(PointPairCsv, ScaleMismatchBelowTheErrorLevelIsAWarning) {
 
 TEST(PointPairCsv, MissingFile) {
   try {
-    read_point_pairs("/nonexistent/pairs.csv", LengthUnit::Metre);
+    read_point_pairs("no_such_dir/pairs.csv", LengthUnit::Metre);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot open"));

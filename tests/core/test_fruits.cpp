@@ -129,10 +129,10 @@ TEST(FruitCsv, FileRoundTripAndMissingFile) {
   heavy[3].mass_g = 123.25;
   EXPECT_EQ(parse_fruits_csv(format_fruits_csv(heavy, true), "m.csv")[3].mass_g, 123.25);
   try {
-    read_fruits_csv("/nonexistent/fruits.csv");
+    read_fruits_csv("no_such_dir/fruits.csv");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, "/nonexistent/fruits.csv");
+    EXPECT_EQ(e.where().file, "no_such_dir/fruits.csv");
     EXPECT_THAT(e.what(), HasSubstr("cannot open"));
   }
 }

@@ -526,8 +526,8 @@ TEST(TsplibErrors, EdgeWeightSectionProblems) {
 }
 
 TEST(TsplibErrors, MissingEmptyOrDirectoryFile) {
-  InputError e = input_error([] { read_tsplib("/nonexistent/dir/none.tsp"); });
-  EXPECT_EQ(e.where().file, "/nonexistent/dir/none.tsp");
+  InputError e = input_error([] { read_tsplib("no_such_dir/dir/none.tsp"); });
+  EXPECT_EQ(e.where().file, "no_such_dir/dir/none.tsp");
   EXPECT_THAT(e.what(), HasSubstr("cannot open"));
   const std::string empty = temp_path("empty.tsp");
   write_file(empty, "  \n\n");
@@ -604,7 +604,7 @@ TEST(TsplibTour, Errors) {
   EXPECT_THAT(e.what(), HasSubstr("one tour per file"));
   EXPECT_THAT(tour_error("").what(), HasSubstr("empty file"));
   EXPECT_THAT(tour_error(":\n").what(), HasSubstr("line without a keyword"));
-  e = input_error([] { read_tsplib_tour("/nonexistent/t.tour"); });
+  e = input_error([] { read_tsplib_tour("no_such_dir/t.tour"); });
   EXPECT_THAT(e.what(), HasSubstr("cannot open"));
 }
 

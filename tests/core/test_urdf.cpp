@@ -160,7 +160,7 @@ TEST(UrdfChain, FixedJointsFoldIntoTheNeighbouringJointsAndContinuousGetsTwoTurn
 }
 
 TEST(UrdfChain, MissingFileIsAnInputError) {
-  const std::string path = "/nonexistent/pickopt/arm.urdf";
+  const std::string path = "no_such_dir/pickopt/arm.urdf";
   const auto e = input_error([&] { load_urdf_chain(path, "base", "tip"); });
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->where().file, path);

@@ -108,7 +108,7 @@ TEST(CliSolve, BadInputIsAClearErrorWithNonZeroExit) {
       {{"solve", "--fruits", nan_csv, "--solver", "sa"}, ":3"},
       {{"solve", "--solver", "sa"}, "--instance"},
       {{"solve", "--instance", tsp, "--fruits", nan_csv, "--solver", "sa"}, "exactly one"},
-      {{"solve", "--instance", "/nonexistent/x.tsp", "--solver", "sa"}, "x.tsp"},
+      {{"solve", "--instance", "no_such_dir/x.tsp", "--solver", "sa"}, "x.tsp"},
   };
   for (const auto& c : cases) {
     const auto r = run_pickopt(c.args);
