@@ -4,7 +4,9 @@
 // (Zhang's encoding), on an open path a fixed start/end stays put. Each move is scored by its cost change
 // from the few edges it touches, never by recomputing the route.
 // the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "pickopt/core/errors.hpp"
@@ -44,8 +46,6 @@ void SaOptions::validate() const {
 
 namespace {
 
-constexpr int kNone = -1;  // beyond a free end of an open path
-
 /// Uniform integer in [0, bound) from one 32-bit draw in the common case: Lemire's multiply-and-reject
 /// (ACM TOMACS 2019), exact (unbiased); it avoids the two divisions per draw of Rng::below() in the inner loop.
 std::uint32_t draw_below(Rng& rng, std::uint32_t bound) {
@@ -60,8 +60,10 @@ std::uint32_t draw_below(Rng& rng, std::uint32_t bound) {
   }
   return static_cast<std::uint32_t>(m >> 32);
 }
-/// Metropolis test u < exp(-x) for x > 0, decided exactly; the bounds 1 - x <= exp(-x) <= 1 / (1 + x)
-/// settle most draws without calling exp (hot: nearly every move passes; cold: most are refused).
+/// Metropolis acceptance for a move of scaled cost change x = delta / T with u uniform in [0, 1): accept
+/// when x <= 0 or u < exp(-x). The bounds 1 - x <= exp(-x) <= 1 / (1 + x) decide most draws without calling
+/// exp, and the first also accepts every x <= 0 (then 1 - x >= 1 > u), so one well-predicted branch usually
+/// settles the move (hot: nearly every move passes; cold: most are refused).
 bool metropolis(double u, double x) {
   if (u < 1.0 - x) return true;
   if (u * (1.0 + x) >= 1.0) return false;
@@ -73,79 +75,102 @@ double draw_unit(Rng& rng) { return rng.next_u32() * 0x1.0p-32; }
 
 /// The annealed route with its move deltas (Zhang's three perturbations) and their application; the end
 /// rule and the symmetry are template parameters so that the inner loop carries no branches for them.
+/// The route sits between two sentinels, o_[-1] and o_[n], so that neighbour look-ups never branch: on a
+/// closed tour they are the wrap-around neighbours (refreshed after every applied move); on an open path
+/// they are the extra node n whose row and column of a padded copy of the matrix are zero, so the missing
+/// edge beyond a free end costs nothing.
 template <bool kClosed, bool kAsym>
 class AnnealedRoute {
  public:
-  AnnealedRoute(const SequencingProblem& p, std::vector<int> order)
-      : d_(p.d.data()), n_(p.n), ni_(static_cast<int>(p.n)), ord_(std::move(order)) {}
+  AnnealedRoute(const SequencingProblem& p, const std::vector<int>& order)
+      : n_(p.n), ni_(static_cast<int>(p.n)), buf_(p.n + 2) {
+    if constexpr (kClosed) {
+      d_ = p.d.data();
+      stride_ = n_;
+    } else {
+      stride_ = n_ + 1;
+      padded_.assign(stride_ * stride_, 0.0);
+      for (std::size_t r = 0; r < n_; ++r) std::copy_n(p.row(static_cast<int>(r)), n_, padded_.data() + r * stride_);
+      d_ = padded_.data();
+      buf_.front() = buf_.back() = ni_;
+    }
+    o_ = buf_.data() + 1;
+    std::copy(order.begin(), order.end(), o_);
+    refresh_ends();
+  }
 
-  const std::vector<int>& order() const { return ord_; }
+  void copy_order(std::vector<int>& out) const { out.assign(o_, o_ + n_); }
 
   // Insertion: take the node at position i out and re-insert it so that it ends at position j (i != j).
+  // Its old neighbours a, b are the same either way; the new ones are (j, j + 1) forward, (j - 1, j) backward.
   double insertion_delta(int i, int j) const {
-    if (kClosed && ((i == 0 && j == ni_ - 1) || (i == ni_ - 1 && j == 0))) return 0.0;  // a rotation
-    const int x = ord_[ix(i)];
-    int a, b, u, v;
-    if (i < j) {
-      a = at(i - 1), b = ord_[ix(i + 1)], u = ord_[ix(j)], v = at(j + 1);
-    } else {
-      a = ord_[ix(i - 1)], b = at(i + 1), u = at(j - 1), v = ord_[ix(j)];
-    }
-    return w(a, b) - w(a, x) - w(x, b) + w(u, x) + w(x, v) - w(u, v);
+    if (kClosed && rotation(i, j)) return 0.0;
+    const int s = i < j;
+    const int x = o_[i], a = o_[i - 1], b = o_[i + 1], u = o_[j - 1 + s], v = o_[j + s];
+    return c(a, b) - c(a, x) - c(x, b) + c(u, x) + c(x, v) - c(u, v);
   }
   void apply_insertion(int i, int j) {
-    if (kClosed && ((i == 0 && j == ni_ - 1) || (i == ni_ - 1 && j == 0))) return;
-    if (i < j) std::rotate(ord_.begin() + i, ord_.begin() + i + 1, ord_.begin() + j + 1);
-    else std::rotate(ord_.begin() + j, ord_.begin() + i, ord_.begin() + i + 1);
+    if (kClosed && rotation(i, j)) return;
+    const int x = o_[i];
+    const int step = i < j ? 1 : -1;
+    for (int k = i; k != j; k += step) o_[k] = o_[k + step];
+    o_[j] = x;
+    refresh_ends();
   }
 
   // Exchange: swap the nodes at positions i < j.
   double exchange_delta(int i, int j) const {
-    const int x = ord_[ix(i)], y = ord_[ix(j)];
+    const int x = o_[i], y = o_[j];
     if (j == i + 1) {
-      const int a = at(i - 1), b = at(j + 1);
-      return w(a, y) + w(y, x) + w(x, b) - w(a, x) - w(x, y) - w(y, b);
+      const int a = o_[i - 1], b = o_[j + 1];
+      return c(a, y) + c(y, x) + c(x, b) - c(a, x) - c(x, y) - c(y, b);
     }
     if (kClosed && i == 0 && j == ni_ - 1) {  // adjacent across the wrap: ... a y | x b ...
-      const int a = ord_[ix(j - 1)], b = ord_[ix(i + 1)];
-      return w(a, x) + w(x, y) + w(y, b) - w(a, y) - w(y, x) - w(x, b);
+      const int a = o_[j - 1], b = o_[i + 1];
+      return c(a, x) + c(x, y) + c(y, b) - c(a, y) - c(y, x) - c(x, b);
     }
-    const int a1 = at(i - 1), b1 = ord_[ix(i + 1)], a2 = ord_[ix(j - 1)], b2 = at(j + 1);
-    return w(a1, y) + w(y, b1) + w(a2, x) + w(x, b2) - w(a1, x) - w(x, b1) - w(a2, y) - w(y, b2);
+    const int a1 = o_[i - 1], b1 = o_[i + 1], a2 = o_[j - 1], b2 = o_[j + 1];
+    return c(a1, y) + c(y, b1) + c(a2, x) + c(x, b2) - c(a1, x) - c(x, b1) - c(a2, y) - c(y, b2);
   }
-  void apply_exchange(int i, int j) { std::swap(ord_[ix(i)], ord_[ix(j)]); }
+  void apply_exchange(int i, int j) {
+    std::swap(o_[i], o_[j]);
+    refresh_ends();
+  }
 
   // Reversal: reverse positions i < j (O(1) on symmetric costs, O(j - i) on asymmetric ones).
   double reversal_delta(int i, int j) const {
     double inside = 0;
     if constexpr (kAsym)
-      for (int k = i; k < j; ++k) inside += c(ord_[ix(k + 1)], ord_[ix(k)]) - c(ord_[ix(k)], ord_[ix(k + 1)]);
+      for (int k = i; k < j; ++k) inside += c(o_[k + 1], o_[k]) - c(o_[k], o_[k + 1]);
     if (kClosed && i == 0 && j == ni_ - 1) {  // the whole cycle, traversed backwards
-      if constexpr (kAsym) inside += c(ord_[0], ord_[ix(j)]) - c(ord_[ix(j)], ord_[0]);
+      if constexpr (kAsym) inside += c(o_[0], o_[j]) - c(o_[j], o_[0]);
       return inside;
     }
-    const int a = at(i - 1), b = at(j + 1), x = ord_[ix(i)], y = ord_[ix(j)];
-    return w(a, y) + w(x, b) - w(a, x) - w(y, b) + inside;
+    const int a = o_[i - 1], b = o_[j + 1], x = o_[i], y = o_[j];
+    return c(a, y) + c(x, b) - c(a, x) - c(y, b) + inside;
   }
-  void apply_reversal(int i, int j) { std::reverse(ord_.begin() + i, ord_.begin() + j + 1); }
+  void apply_reversal(int i, int j) {
+    std::reverse(o_ + i, o_ + j + 1);
+    refresh_ends();
+  }
 
  private:
-  static std::size_t ix(int k) { return static_cast<std::size_t>(k); }
-  double c(int u, int v) const { return d_[static_cast<std::size_t>(u) * n_ + static_cast<std::size_t>(v)]; }
-  double w(int u, int v) const {
-    if constexpr (kClosed) return c(u, v);  // a closed tour has no missing neighbour
-    return (u < 0 || v < 0) ? 0.0 : c(u, v);
+  /// Moving the first node to the end of a closed tour (or back) only rotates it.
+  bool rotation(int i, int j) const { return (i + j == ni_ - 1) & ((i == 0) | (j == 0)); }
+  void refresh_ends() {
+    if constexpr (kClosed) {
+      o_[-1] = o_[ni_ - 1];
+      o_[ni_] = o_[0];
+    }
   }
-  int at(int k) const {
-    if (k < 0) return kClosed ? ord_[n_ - 1] : kNone;
-    if (k >= ni_) return kClosed ? ord_[0] : kNone;
-    return ord_[ix(k)];
-  }
+  double c(int u, int v) const { return d_[static_cast<std::size_t>(u) * stride_ + static_cast<std::size_t>(v)]; }
 
-  const double* d_;
-  std::size_t n_;
+  const double* d_ = nullptr;
+  std::size_t n_, stride_ = 0;
   int ni_;
-  std::vector<int> ord_;
+  std::vector<double> padded_;  // open paths only
+  std::vector<int> buf_;        // o_[-1], the route o_[0..n-1], o_[n]
+  int* o_ = nullptr;
 };
 
 struct AnnealOutcome {
@@ -163,17 +188,21 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
   const bool limited = budget.max_evaluations > 0 || budget.max_time_s > 0 ||
                        budget.target_cost > -std::numeric_limits<double>::infinity();
   const RouteFrame f = route_frame(p);
-  AnnealedRoute<Closed, Asym> route(p, random_route(p, rng));  // Zhang 4.2 step (1): a random initial solution
-  double cur = route_cost(p, route.order());
-  progress.count();
   AnnealOutcome out;
-  out.best = route.order();
+  out.best = random_route(p, rng);  // Zhang 4.2 step (1): a random initial solution
+  AnnealedRoute<Closed, Asym> route(p, out.best);
+  double cur = route_cost(p, out.best);
+  progress.count();
   out.best_cost = cur;
   progress.improved(cur);
   const double eps = 1e-12 * std::max(1.0, std::abs(cur));
 
   const double wsum = o.p_insertion + o.p_exchange + o.p_reversal;
-  const double cut_insertion = o.p_insertion / wsum, cut_exchange = (o.p_insertion + o.p_exchange) / wsum;
+  // The move kind is drawn as r / 2^32 < cut, decided on the integer r < ceil(cut 2^32) (the same test,
+  // settled before the draw reaches the floating-point unit).
+  const auto threshold = [](double cut) { return static_cast<std::uint64_t>(std::ceil(std::ldexp(cut, 32))); };
+  const std::uint64_t cut_insertion = threshold(o.p_insertion / wsum);
+  const std::uint64_t cut_exchange = threshold((o.p_insertion + o.p_exchange) / wsum);
   const int lo = f.lo;
   const auto m = static_cast<std::uint32_t>(std::max(0, f.movable()));
   const bool can_move = m >= 2 && !(f.closed && f.n < 3);
@@ -181,6 +210,7 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
   bool stopped = false;
   for (double T = o.Ts; can_move && !stopped && T >= o.Tf; T *= o.alpha) {  // Zhang step (5): T <- alpha T
     ++out.steps;
+    const double inv_T = 1.0 / T;
     if (!limited) progress.count(static_cast<std::uint64_t>(o.M));
     for (int it = 0; it < o.M; ++it) {  // Zhang step (4): M perturbations per temperature
       if (limited) {
@@ -190,7 +220,7 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
         }
         progress.count();
       }
-      const double r = draw_unit(rng);
+      const std::uint64_t r = rng.next_u32();
       int i = lo + static_cast<int>(draw_below(rng, m));
       int j = lo + static_cast<int>(draw_below(rng, m - 1));
       if (j >= i) ++j;
@@ -199,28 +229,31 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
       if (r < cut_insertion) {
         delta = route.insertion_delta(i, j);
       } else {
-        const int a = std::min(i, j), b = std::max(i, j);  // branch-free ordering
-        i = a;
-        j = b;
+        const int swap = -static_cast<int>(j < i);  // order i < j without a branch
+        const int diff = (i ^ j) & swap;
+        i ^= diff;
+        j ^= diff;
         kind = r < cut_exchange ? 1 : 2;
         delta = kind == 1 ? route.exchange_delta(i, j) : route.reversal_delta(i, j);
       }
       // Zhang step (3): Metropolis acceptance
-      if (!(delta <= 0 || metropolis(draw_unit(rng), delta / T))) continue;
+      if (!metropolis(draw_unit(rng), delta * inv_T)) continue;
       if (kind == 0) route.apply_insertion(i, j);
       else if (kind == 1) route.apply_exchange(i, j);
       else route.apply_reversal(i, j);
       cur += delta;
       ++out.accepted;
       if (cur < out.best_cost - eps) {
-        out.best = route.order();
+        route.copy_order(out.best);
         out.best_cost = cur;
         out.best_step = out.steps;
         progress.improved(cur);
       }
     }
   }
-  out.tracking_error = std::abs(cur - route_cost(p, route.order()));
+  std::vector<int> last;
+  route.copy_order(last);
+  out.tracking_error = std::abs(cur - route_cost(p, last));
   return out;
 }
 
