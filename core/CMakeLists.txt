@@ -9,3 +9,8 @@ target_sources(pickopt_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.
 target_include_directories(pickopt_core PUBLIC $<BUILD_INTERFACE:${PCG_INCLUDE_DIR}>)
 target_include_directories(pickopt_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 install(DIRECTORY robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pickopt/robots)
+# The batched atan2 of the closed-form IK uses glibc's vector math library (see core/src/angles.cpp).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/angles.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
+  target_link_libraries(pickopt_core PRIVATE mvec)
+endif()

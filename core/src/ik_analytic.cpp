@@ -10,11 +10,12 @@
 // Branch order: q1 (+, - half chord), then sin(q5) >= 0 before < 0, then elbow +/-.
 // Every candidate is checked by FK, to opt.tolerance in metres and in |R - R_d|_F: the chain product
 // M1(q1) Mid(q2, q3, q4) S(q5, q6, tool) of the joints' own transforms must equal the target T, checked as
-// Mid == M1^-1 T S^-1 (exactly equivalent, and M1, S are shared by the branches), on the cos/sin pairs whose
-// atan2 (or sums of such angles) are the returned angles. A failing candidate gets a few Gauss-Newton steps on
-// the model's fk() and jacobian() and is dropped if it still fails.
-// Speed (bench/bench_kinematics.cpp): about 1 us for all branches of a pose; no heap allocation besides the
-// returned vectors on the regular path.
+// Mid == G = M1^-1 T S^-1 (exactly equivalent; M1, S and G are shared by the branches), on the cos/sin pairs
+// whose atan2 are the returned angles. A failing candidate gets a few Gauss-Newton steps on the model's fk()
+// and jacobian() and is dropped if it still fails.
+// Speed (bench/bench_kinematics.cpp, AnalyticIk prepared once per robot): about 0.6 us for all branches of a
+// pose. The angles are taken in one batch per pose (atan2_batch); no heap allocation besides the returned
+// vector on the regular path.
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/angles.hpp"
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/ik.hpp"
 
@@ -172,17 +174,18 @@ Arm read_arm(const RobotModel& robot) {
   return arm;
 }
 
-/// One candidate: theta_i = q_i + offset_i as cos/sin pairs (for the FK check) and as angles (returned).
+/// One candidate: theta_i = q_i + offset_i as cos/sin pairs, and its squared FK error. The angles are taken
+/// in batches (atan2_batch) when the candidates are finalised.
 struct Candidate {
   std::array<CosSin, 6> cs;
-  std::array<double, 6> th;
+  double err2;
 };
+constexpr std::size_t kBatch = 8;  // candidates per batch: all eight branches of a regular pose
 
 /// Per q1 branch: theta1 and M1^-1 F6 with M1 = Rz(theta1) Tz(d1) Rx(alpha1) Tx(a1): the wrist frame seen
 /// from joint 2 before its rotation (eq. 3).
 struct ShoulderBranch {
   CosSin t1;
-  double th1;
   Eigen::Isometry3d m1_wrist;
 };
 
@@ -190,7 +193,6 @@ struct ShoulderBranch {
 /// must reproduce; sp = S's translation (the tool point seen from the frame of joint 4) for the FK check.
 struct WristBranch {
   CosSin t5, t6;
-  double th5, th6;
   Eigen::Isometry3d g;
   Eigen::Vector3d sp;
 };
@@ -231,8 +233,22 @@ std::vector<Arc> closing_arcs(double mid, double amp, double mu, double lo, doub
 
 /// The frame after the joint-6 rotation for a tool pose: (base pre_1)^-1 pose (post_6 tool)^-1.
 Eigen::Isometry3d wrist_frame(const Arm& arm, const Eigen::Isometry3d& pose) {
-  if (arm.plain_base) return arm.plain_tool ? pose : pose * arm.tool_inv;
-  return arm.plain_tool ? arm.base_inv * pose : arm.base_inv * pose * arm.tool_inv;
+  if (arm.plain_base && arm.plain_tool) return pose;
+  Eigen::Isometry3d w;
+  w.matrix().row(3) << 0, 0, 0, 1;
+  Eigen::Matrix3d r = pose.linear();
+  Eigen::Vector3d p = pose.translation();
+  if (!arm.plain_tool) {
+    p += r * arm.tool_inv.translation();
+    r = (r * arm.tool_inv.linear()).eval();
+  }
+  if (!arm.plain_base) {
+    p = arm.base_inv.linear() * p + arm.base_inv.translation();
+    r = (arm.base_inv.linear() * r).eval();
+  }
+  w.linear() = r;
+  w.translation() = p;
+  return w;
 }
 
 class Solver {
@@ -245,12 +261,13 @@ class Solver {
   IkResult run();
 
  private:
-  void solve_theta1(CosSin t1, double th1);
-  WristBranch wrist_branch(const ShoulderBranch& sh, CosSin t5, double th5, CosSin t6, double th6) const;
-  void solve_wrist_family(const ShoulderBranch& sh, CosSin t5, double th5);
+  void solve_theta1(CosSin t1);
+  WristBranch wrist_branch(const ShoulderBranch& sh, CosSin t5, CosSin t6) const;
+  void solve_wrist_family(const ShoulderBranch& sh, CosSin t5);
   void solve_elbow(const ShoulderBranch& sh, const WristBranch& wr);
-  void emit(const Candidate& c, const WristBranch& wr);
-  double fk_error_squared(const Candidate& c, const WristBranch& wr) const;
+  void emit(const Candidate& c);
+  void flush();
+  void finalise(JointVector&& q, double err2);
   bool newton_refine(JointVector& q) const;
   void add_solution(JointVector&& q);
   std::string unreachable_reason(double wrist_distance) const;
@@ -263,6 +280,8 @@ class Solver {
   const IkOptions& opt_;
   const Eigen::Isometry3d wrist_;                // frame after the joint-6 rotation; its origin is the wrist centre
   std::vector<JointVector>* collect_ = nullptr;  // when set, verified solutions are gathered here
+  std::array<Candidate, kBatch> pending_;        // candidates waiting for their angles, in branch order
+  std::size_t n_pending_ = 0;
   Notes notes_;
   IkResult result_;
 };
@@ -287,8 +306,8 @@ IkResult Solver::run() {
     std::vector<int> feasible;
     for (int k = 0; k < grid; ++k) {
       collect_ = &found[static_cast<std::size_t>(k)];
-      const double th1 = kTwoPi * k / grid + arm_.offset[0];
-      solve_theta1(of_angle(th1), th1);
+      solve_theta1(of_angle(kTwoPi * k / grid + arm_.offset[0]));
+      flush();
       if (!collect_->empty()) feasible.push_back(k);
     }
     collect_ = nullptr;
@@ -311,9 +330,10 @@ IkResult Solver::run() {
     for (double sigma : {1.0, -1.0}) {
       // theta1 = atan2(w_y, w_x) - atan2(dp, sigma h), as cos/sin without trigonometry.
       const CosSin t1 = unit(w.x() * sigma * h + w.y() * dp, w.y() * sigma * h - w.x() * dp);
-      solve_theta1(t1, std::atan2(t1.s, t1.c));
+      solve_theta1(t1);
       if (h == 0) break;
     }
+    flush();
   }
   if (opt_.within_limits) apply_limits();
   if (!result_.solutions.empty()) {
@@ -326,9 +346,9 @@ IkResult Solver::run() {
   return std::move(result_);
 }
 
-void Solver::solve_theta1(CosSin t1, double th1) {
+void Solver::solve_theta1(CosSin t1) {
   // M1^-1 F6 = Tx(-a1) Rx(-alpha1) Tz(-d1) Rz(-theta1) F6 (eq. 3).
-  ShoulderBranch sh{t1, th1, wrist_};
+  ShoulderBranch sh{t1, wrist_};
   rotate_z_left(sh.m1_wrist, CosSin{t1.c, -t1.s});
   sh.m1_wrist(2, 3) -= arm_.link[0].d;
   rotate_x_left(sh.m1_wrist, arm_.link[1].ca, -arm_.link[1].sa);
@@ -342,22 +362,21 @@ void Solver::solve_theta1(CosSin t1, double th1) {
   const double s5abs = std::sqrt(nw.x() * nw.x() + nw.y() * nw.y());  // |sin theta5|, accurate where cos ~ +-1
   if (s5abs <= 0.1 * opt_.tolerance) {
     notes_.wrist_free = true;
-    solve_wrist_family(sh, CosSin{c5 >= 0 ? 1.0 : -1.0, 0.0}, c5 >= 0 ? 0.0 : M_PI);
+    solve_wrist_family(sh, CosSin{c5 >= 0 ? 1.0 : -1.0, 0.0});
     return;
   }
   const CosSin t5 = unit(c5, s5abs), t6 = unit(s4 * nw.x(), -s4 * nw.y());
-  const double th5 = std::atan2(t5.s, t5.c), th6 = std::atan2(t6.s, t6.c);
-  solve_elbow(sh, wrist_branch(sh, t5, th5, t6, th6));
+  solve_elbow(sh, wrist_branch(sh, t5, t6));
   // The flipped wrist: sin theta5 < 0, theta6 + pi.
-  solve_elbow(sh, wrist_branch(sh, CosSin{t5.c, -t5.s}, -th5, CosSin{-t6.c, -t6.s}, th6 + M_PI));
+  solve_elbow(sh, wrist_branch(sh, CosSin{t5.c, -t5.s}, CosSin{-t6.c, -t6.s}));
 }
 
-WristBranch Solver::wrist_branch(const ShoulderBranch& sh, CosSin t5, double th5, CosSin t6, double th6) const {
+WristBranch Solver::wrist_branch(const ShoulderBranch& sh, CosSin t5, CosSin t6) const {
   // With a4 = a5 = 0: step5 = Rx(alpha4) Rz(theta5) Tz(d5), step6 = Rx(alpha5) Rz(theta6), S = step5 step6 tool.
   // G = M1^-1 F6 step6^-1 step5^-1 = M1^-1 F6 Rz(-theta6) Rx(-alpha5) Tz(-d5) Rz(-theta5) Rx(-alpha4).
   const Link& l5 = arm_.link[4];
   const Link& l6 = arm_.link[5];
-  WristBranch w{t5, t6, th5, th6, sh.m1_wrist, Eigen::Vector3d::Zero()};
+  WristBranch w{t5, t6, sh.m1_wrist, Eigen::Vector3d::Zero()};
   Eigen::Matrix3d r = sh.m1_wrist.linear();
   rotate_z_right(r, CosSin{t6.c, -t6.s});
   rotate_x_right(r, l6.ca, -l6.sa);
@@ -374,7 +393,7 @@ WristBranch Solver::wrist_branch(const ShoulderBranch& sh, CosSin t5, double th5
   return w;
 }
 
-void Solver::solve_wrist_family(const ShoulderBranch& sh, CosSin t5, double th5) {
+void Solver::solve_wrist_family(const ShoulderBranch& sh, CosSin t5) {
   // Axes 4 and 6 are parallel: theta4 and theta6 move together and theta6 is a free parameter. As theta6 turns,
   // the joint-4 axis circles the wrist centre in the arm plane, so its squared distance from the joint-2 axis is
   // mid + amp cos(theta6 - mu): the elbow closes on an interval (or two) of theta6, found exactly here.
@@ -382,7 +401,7 @@ void Solver::solve_wrist_family(const ShoulderBranch& sh, CosSin t5, double th5)
   // (centres of N equal parts, so no sample sits on a stretched-elbow end); a family that only touches the
   // reachable span (arcs shorter than 1e-6 rad) is the single configuration at the touching point.
   auto dist2 = [&](CosSin t6) {
-    const WristBranch wb = wrist_branch(sh, t5, th5, t6, 0);
+    const WristBranch wb = wrist_branch(sh, t5, t6);
     const Eigen::Isometry3d& g = wb.g;
     const Eigen::Vector3d t = g.translation() - arm_.c23 * arm_.plane_offset * g.linear().col(2);
     return t.x() * t.x() + t.y() * t.y();
@@ -420,7 +439,7 @@ void Solver::solve_wrist_family(const ShoulderBranch& sh, CosSin t5, double th5)
       notes_.elbow_failure(beyond ? close : far, beyond ? close - (la + lb) : std::abs(la - lb) - far);
     }
   }
-  for (double th : thetas) solve_elbow(sh, wrist_branch(sh, t5, th5, of_angle(th), th));
+  for (double th : thetas) solve_elbow(sh, wrist_branch(sh, t5, of_angle(th)));
 }
 
 void Solver::solve_elbow(const ShoulderBranch& sh, const WristBranch& wr) {
@@ -445,62 +464,35 @@ void Solver::solve_elbow(const ShoulderBranch& sh, const WristBranch& wr) {
   }
   const bool phi2_free = r <= kAxisEps;  // folded with |a2| = |a3|: the wrist is on the joint-2 axis
   if (phi2_free) notes_.elbow_free = true;
-  const double sum_angle = std::atan2(sum.s, sum.c), phi3_angle = std::atan2(s3, c3);
   const int samples = phi2_free ? opt_.singular_samples : 1;
   const CosSin towards = phi2_free ? CosSin{} : unit(x, y);
   const double ex = a2 + a3 * c3, ey = a3 * s3, inv_e = 1 / std::sqrt(ex * ex + ey * ey);  // elbow-to-wrist direction
+  // The FK check, factorised. Mid = Planar(phi2, phi3, phi4) Tz(plane_offset) Rx(alpha2 + alpha3) (eq. 1 with
+  // alpha2, alpha3 in {0, 180 deg}) has the rotation Rz(phi2 + phi3 + phi4) diag(1, c23, c23) = Rz(sum)
+  // diag(1, c23, c23), the same for every candidate of this wrist branch, and the translation
+  // (a2 e(phi2) + a3 e(phi2 + phi3), plane_offset). T - T_target = M1 (Mid - G) S, so |dR|_F = |R_Mid - R_G|_F
+  // and dp = dR sp + p_Mid - p_G: only the planar part of dp differs between the candidates.
+  const double c23 = arm_.c23;
+  Eigen::Matrix3d dr;
+  dr << sum.c, -c23 * sum.s, 0, sum.s, c23 * sum.c, 0, 0, 0, c23;
+  dr -= wr.g.linear();
+  const double err_r = dr.squaredNorm();
+  const Eigen::Vector3d dp_branch = dr * wr.sp + Eigen::Vector3d(0, 0, arm_.plane_offset) - wr.g.translation();
   for (double kappa : {1.0, -1.0}) {
     const CosSin phi3{c3, kappa * s3};
     for (int k = 0; k < samples; ++k) {
       // phi2 = atan2(y, x) - atan2(a3 sin phi3, a2 + a3 cos phi3); free (sampled at 2 pi k / N) when r = 0.
-      const double free_phi2 = kTwoPi * k / samples + arm_.offset[1];
-      const CosSin phi2 = phi2_free ? of_angle(free_phi2) : minus(towards, CosSin{ex * inv_e, kappa * ey * inv_e});
-      const double phi2_angle = phi2_free ? free_phi2 : std::atan2(phi2.s, phi2.c);
+      const CosSin phi2 = phi2_free ? of_angle(kTwoPi * k / samples + arm_.offset[1])
+                                    : minus(towards, CosSin{ex * inv_e, kappa * ey * inv_e});
       const CosSin phi4 = minus(minus(sum, phi2), phi3);  // eq. 23
-      const double phi4_angle = sum_angle - phi2_angle - kappa * phi3_angle;
+      const CosSin phi23{phi2.c * phi3.c - phi2.s * phi3.s, phi2.s * phi3.c + phi2.c * phi3.s};
+      const double px = dp_branch.x() + a2 * phi2.c + a3 * phi23.c, py = dp_branch.y() + a2 * phi2.s + a3 * phi23.s;
       // Planar angles to joint angles: theta3 = c2 phi3, theta4 = c23 phi4 (Zhang: q2 - q3 + q4).
-      emit(Candidate{{sh.t1, phi2, CosSin{phi3.c, arm_.c2 * phi3.s}, CosSin{phi4.c, arm_.c23 * phi4.s}, wr.t5, wr.t6},
-                     {sh.th1, phi2_angle, arm_.c2 * kappa * phi3_angle, arm_.c23 * phi4_angle, wr.th5, wr.th6}},
-           wr);
+      emit({{sh.t1, phi2, CosSin{phi3.c, arm_.c2 * phi3.s}, CosSin{phi4.c, c23 * phi4.s}, wr.t5, wr.t6},
+            std::max(err_r, px * px + py * py + dp_branch.z() * dp_branch.z())});
     }
     if (s3 == 0) break;
   }
-}
-
-double Solver::fk_error_squared(const Candidate& c, const WristBranch& wr) const {
-  // Mid = Rz(theta2) Tz(d2) [Rx(alpha2) Tx(a2) Rz(theta3) Tz(d3)] [Rx(alpha3) Tx(a3) Rz(theta4) Tz(d4)] (eq. 1),
-  // written out (each D-H rotation Rx(alpha) Rz(theta) has one zero). T - T_target = M1 (Mid - G) S, so
-  // |dR|_F = |R_Mid - R_G|_F and |dp| = |dR sp + p_Mid - p_G|; squared values are returned.
-  const Link& l3 = arm_.link[2];
-  const Link& l4 = arm_.link[3];
-  const CosSin t2 = c.cs[1], t3 = c.cs[2], t4 = c.cs[3];
-  // After joint 3: R = Rz(theta2) A3, p = (0, 0, d2) + Rz(theta2) (a2, -d3 sin alpha2, d3 cos alpha2).
-  const double vx = l3.a, vy = -l3.d * l3.sa, vz = l3.d * l3.ca;
-  Eigen::Vector3d p(t2.c * vx - t2.s * vy, t2.s * vx + t2.c * vy, arm_.link[1].d + vz);
-  const double a10 = l3.ca * t3.s, a11 = l3.ca * t3.c, a20 = l3.sa * t3.s, a21 = l3.sa * t3.c;
-  Eigen::Matrix3d r;
-  r(0, 0) = t2.c * t3.c - t2.s * a10;
-  r(0, 1) = -t2.c * t3.s - t2.s * a11;
-  r(0, 2) = t2.s * l3.sa;
-  r(1, 0) = t2.s * t3.c + t2.c * a10;
-  r(1, 1) = -t2.s * t3.s + t2.c * a11;
-  r(1, 2) = -t2.c * l3.sa;
-  r(2, 0) = a20;
-  r(2, 1) = a21;
-  r(2, 2) = l3.ca;
-  // Joint 4: p += R (a3, -d4 sin alpha3, d4 cos alpha3); R = R A4, row by row with u = R_i1 ca + R_i2 sa.
-  p += r * Eigen::Vector3d(l4.a, -l4.d * l4.sa, l4.d * l4.ca);
-  double err_r = 0;
-  Eigen::Matrix3d dr;
-  for (int i = 0; i < 3; ++i) {
-    const double u = r(i, 1) * l4.ca + r(i, 2) * l4.sa;
-    dr(i, 0) = r(i, 0) * t4.c + u * t4.s - wr.g(i, 0);
-    dr(i, 1) = u * t4.c - r(i, 0) * t4.s - wr.g(i, 1);
-    dr(i, 2) = r(i, 2) * l4.ca - r(i, 1) * l4.sa - wr.g(i, 2);
-    err_r += dr.row(i).squaredNorm();
-  }
-  const Eigen::Vector3d dp = dr * wr.sp + (p - wr.g.translation());
-  return std::max(dp.squaredNorm(), err_r);
 }
 
 bool Solver::newton_refine(JointVector& q) const {
@@ -524,10 +516,30 @@ bool Solver::newton_refine(JointVector& q) const {
   return close_enough(fk(robot_, q));
 }
 
-void Solver::emit(const Candidate& c, const WristBranch& wr) {
-  JointVector q(6);
-  for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = wrap_pi(c.th[i] - arm_.offset[i]);
-  const double err2 = fk_error_squared(c, wr);
+void Solver::emit(const Candidate& c) {
+  pending_[n_pending_++] = c;
+  if (n_pending_ == kBatch) flush();
+}
+
+void Solver::flush() {
+  // The angles of all pending candidates in one batch, then each is finalised in branch order.
+  const std::size_t n = 6 * n_pending_;
+  std::array<double, 6 * kBatch> sines, cosines, angles;
+  for (std::size_t k = 0; k < n_pending_; ++k)
+    for (std::size_t i = 0; i < 6; ++i) {
+      sines[6 * k + i] = pending_[k].cs[i].s;
+      cosines[6 * k + i] = pending_[k].cs[i].c;
+    }
+  atan2_batch({sines.data(), n}, {cosines.data(), n}, {angles.data(), n});
+  for (std::size_t k = 0; k < n_pending_; ++k) {
+    JointVector q(6);
+    for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = wrap_pi(angles[6 * k + i] - arm_.offset[i]);
+    finalise(std::move(q), pending_[k].err2);
+  }
+  n_pending_ = 0;
+}
+
+void Solver::finalise(JointVector&& q, double err2) {
   if (!(err2 <= opt_.tolerance * opt_.tolerance)) {
     const double err = std::sqrt(err2);
     if (!std::isfinite(err) || !q.allFinite() || !newton_refine(q)) {
@@ -644,10 +656,21 @@ std::string Solver::singular_reason() const {
 
 }  // namespace
 
-IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt) {
+struct AnalyticIk::Prepared {
+  RobotModel robot;
+  Arm arm;
+};
+
+AnalyticIk::AnalyticIk(const RobotModel& robot) {
   if (!robot.analytic_ik)
     throw InfeasibleError("ik_analytic: robot '" + robot.name +
                           "' has no closed-form IK (analytic_ik: false); use ik_numeric");
+  prepared_ = std::make_shared<const Prepared>(Prepared{robot, read_arm(robot)});
+}
+
+const RobotModel& AnalyticIk::robot() const { return prepared_->robot; }
+
+IkResult AnalyticIk::solve(const Eigen::Isometry3d& pose, const IkOptions& opt) const {
   if (!(opt.tolerance > 0) || !std::isfinite(opt.tolerance))
     throw InputError({"option", 0, "tolerance"}, std::to_string(opt.tolerance), "IK tolerance must be positive",
                      "> 0 (m and rad)");
@@ -656,8 +679,11 @@ IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, con
                      "number of samples of a singular family out of range", "1..4096");
   if (!pose.matrix().allFinite())
     throw InputError({"option", 0, "pose"}, "", "target pose is not finite", "a finite pose");
-  const Arm arm = read_arm(robot);
-  return Solver(robot, arm, pose, opt).run();
+  return Solver(prepared_->robot, prepared_->arm, pose, opt).run();
+}
+
+IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt) {
+  return AnalyticIk(robot).solve(pose, opt);
 }
 
 }  // namespace pickopt

@@ -17,7 +17,7 @@ Eigen::Isometry3d trans(double x, double y, double z) {
   return t;
 }
 void check_size(const RobotModel& robot, const JointVector& q) {
-  if (static_cast<std::size_t>(q.size()) != robot.dof())
+  if (static_cast<std::size_t>(q.size()) != robot.dof() || robot.dof() > static_cast<std::size_t>(kMaxJoints))
     throw InputError({"joints", 0, "q"}, std::to_string(q.size()) + " values",
                      "wrong number of joint values for robot '" + robot.name + "'",
                      "exactly " + std::to_string(robot.dof()));
@@ -37,6 +37,9 @@ double RobotModel::link_length_sum_m() const {
 }
 
 void build_chain_from_dh(RobotModel& robot) {
+  if (robot.dh.size() > static_cast<std::size_t>(kMaxJoints))
+    throw InputError({robot.source.empty() ? robot.name : robot.source, 0, "dh"}, std::to_string(robot.dh.size()) + " rows",
+                     "too many joints", "at most " + std::to_string(kMaxJoints));
   robot.chain.clear();
   for (const auto& row : robot.dh) {
     ChainJoint j;

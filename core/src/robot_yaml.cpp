@@ -133,6 +133,9 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
   const YAML::Node dh = r.require(root, "dh", "", "a list of [alpha deg, a m, theta offset deg, d m] rows");
   if (!dh.IsSequence() || dh.size() == 0)
     throw InputError(r.at(dh, "dh"), "", "expected a non-empty list of D-H rows", "[alpha_deg, a_m, theta_deg, d_m] rows");
+  if (dh.size() > static_cast<std::size_t>(kMaxJoints))
+    throw InputError(r.at(dh, "dh"), std::to_string(dh.size()) + " rows", "too many joints",
+                     "at most " + std::to_string(kMaxJoints) + " D-H rows");
   for (std::size_t i = 0; i < dh.size(); ++i) {
     const auto row = r.numbers(dh[i], "dh[" + std::to_string(i) + "]", 4);
     m.dh.push_back({row[0] * kDeg, row[1], row[2] * kDeg, row[3]});

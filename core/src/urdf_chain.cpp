@@ -130,6 +130,9 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
     const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
     if (!(axis.norm() > 1e-12))
       throw InputError({path, 0, j->name + ".axis"}, "0 0 0", "zero joint axis", "a non-zero axis vector");
+    if (robot.chain.size() == static_cast<std::size_t>(kMaxJoints))
+      throw InputError({path, 0, "tip_link"}, tip_link, "the chain " + base_link + " -> " + tip_link + " has too many movable joints",
+                       "at most " + std::to_string(kMaxJoints) + " revolute or continuous joints");
     ChainJoint cj;
     cj.pre = pending * origin;
     cj.axis = axis.normalized();

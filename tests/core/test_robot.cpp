@@ -181,5 +181,22 @@ TEST(RobotYaml, UnknownRobotNameListsTheShippedOnes) {
   }
 }
 
+TEST(RobotYaml, MoreJointsThanAJointVectorHoldsAreRefused) {
+  std::string y = "name: t\nconvention: modified\ndh:\n";
+  for (int i = 0; i <= kMaxJoints; ++i) y += "  - [0, 0.1, 0, 0]\n";
+  y += "joints: []\n";
+  expect_input_error(y, "dh", 4, "at most " + std::to_string(kMaxJoints));
+}
+
+TEST(RobotModel, BuildingAChainBeyondTheJointLimitIsAnInputError) {
+  RobotModel r;
+  r.name = "long";
+  r.dh.assign(static_cast<std::size_t>(kMaxJoints) + 1, DhRow{});
+  EXPECT_THROW(build_chain_from_dh(r), InputError);
+  r.dh.resize(static_cast<std::size_t>(kMaxJoints));
+  build_chain_from_dh(r);
+  EXPECT_EQ(r.dof(), static_cast<std::size_t>(kMaxJoints));
+}
+
 }  // namespace
 }  // namespace pickopt

@@ -2,6 +2,7 @@
 // Inverse kinematics: the closed form for the AUBO-i5 / UR family (three parallel middle axes,
 // Zhang et al. 2024 eqs. 3-23) and a numeric multi-start solver for any chain, behind one interface.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,23 @@ struct IkResult {
   bool singular = false;               ///< a wrist or elbow singularity was met
 };
 
-/// All analytic solutions (up to 8; more at a singular wrist, sampled) for the flange/tool pose.
-/// Requires robot.analytic_ik; throws InfeasibleError otherwise.
+/// The closed form prepared for one robot: its chain is read and checked once (InfeasibleError when the robot
+/// has analytic_ik: false or not the AUBO/UR pattern), then solve() does only the per-pose work. Keeps its own
+/// copy of the robot; cheap to copy and safe to share between threads.
+class AnalyticIk {
+ public:
+  explicit AnalyticIk(const RobotModel& robot);
+  /// All analytic solutions (up to 8; more at a singular wrist, sampled) for the flange/tool pose.
+  IkResult solve(const Eigen::Isometry3d& pose, const IkOptions& opt = {}) const;
+  const RobotModel& robot() const;
+
+  struct Prepared;
+
+ private:
+  std::shared_ptr<const Prepared> prepared_;
+};
+
+/// AnalyticIk(robot).solve(pose, opt) for a single pose.
 IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
 /// Numeric IK for any chain: multi-start Levenberg–Marquardt on the pose error (seed_q first, then opt.restarts
 /// random starts in the limits); one solution per branch modulo 2 pi, shifted into the limits when within_limits.

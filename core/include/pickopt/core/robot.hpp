@@ -63,7 +63,10 @@ struct RobotModel {
   double link_length_sum_m() const;
 };
 
-using JointVector = Eigen::VectorXd;
+/// Most joints a chain may have: joint vectors live inline (no heap allocation per configuration).
+inline constexpr int kMaxJoints = 12;
+/// Joint angles (rad) or rates of one configuration, size dof() <= kMaxJoints.
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 
 /// Build the chain (RobotModel::chain) from the D-H table and convention.
 void build_chain_from_dh(RobotModel& robot);
