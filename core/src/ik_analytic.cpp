@@ -571,51 +571,8 @@ void Solver::add_solution(JointVector&& q) {
 }
 
 void Solver::apply_limits() {
-  // Keep solutions inside the limits, with every +-2 pi k copy of each joint that lies inside, all combinations.
-  if (robot_.joints.size() != 6)
-    throw InputError({"robot", 0, "joints"}, std::to_string(robot_.joints.size()),
-                     "joint limits do not match the chain", "6 joints");
-  constexpr double kLimitTol = 1e-12;  // as within_limits()
   const std::size_t before = result_.solutions.size();
-  std::vector<JointVector> kept;
-  kept.reserve(before);
-  for (JointVector& q : result_.solutions) {
-    std::array<int, 6> kmin{}, count{};
-    double combinations = 1;
-    for (std::size_t i = 0; i < 6; ++i) {
-      const JointSpec& s = robot_.joints[i];
-      const double v = q[static_cast<Eigen::Index>(i)];
-      if (v >= s.lower_rad - kLimitTol && v <= s.upper_rad + kLimitTol && v - kTwoPi < s.lower_rad - kLimitTol &&
-          v + kTwoPi > s.upper_rad + kLimitTol) {
-        count[i] = 1;  // the usual case, limits within one turn: the value itself only, without divisions
-        continue;
-      }
-      const double lo = std::ceil((s.lower_rad - kLimitTol - v) / kTwoPi),
-                   hi = std::floor((s.upper_rad + kLimitTol - v) / kTwoPi);
-      combinations *= std::max(0.0, hi - lo + 1);
-      if (!(combinations <= 4096) || std::abs(lo) > 1e6)  // also catches non-finite or absurd limits
-        throw InfeasibleError(fmt::format(
-            "ik_analytic: joint limits of robot '{}' admit more than 4096 turn copies of one solution", robot_.name));
-      kmin[i] = static_cast<int>(lo);
-      count[i] = static_cast<int>(std::max(0.0, hi - lo + 1));
-    }
-    if (combinations == 0) continue;
-    if (combinations == 1 && kmin == std::array<int, 6>{}) {  // the usual case: the wrapped value itself
-      kept.push_back(std::move(q));
-      continue;
-    }
-    std::array<int, 6> idx{};
-    while (true) {
-      JointVector c(6);
-      for (std::size_t i = 0; i < 6; ++i)
-        c[static_cast<Eigen::Index>(i)] = q[static_cast<Eigen::Index>(i)] + (kmin[i] + idx[i]) * kTwoPi;
-      kept.push_back(std::move(c));
-      std::size_t i = 0;
-      while (i < 6 && ++idx[i] == count[i]) idx[i++] = 0;
-      if (i == 6) break;
-    }
-  }
-  result_.solutions = std::move(kept);
+  result_.solutions = turn_copies_within_limits(robot_, result_.solutions);
   if (result_.solutions.empty() && before > 0)
     result_.reason = fmt::format("no solution within the joint limits ({} analytic solutions, all outside)", before);
 }

@@ -119,20 +119,10 @@ double solve_from(const RobotModel& robot, const Eigen::Isometry3d& target, Join
   return std::sqrt(cost);
 }
 
-/// Joint i shifted by whole turns to the copy nearest reference_i (the start), then, when limits are
-/// enforced, into [lower_i, upper_i] if a copy lies there. Returns false when some joint has no copy inside.
-bool choose_turns(const RobotModel& robot, const JointVector& reference, bool enforce_limits, JointVector& q) {
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
-    double v = reference[i] + wrap_pi(q[i] - reference[i]);
-    if (enforce_limits) {
-      const JointSpec& s = robot.joints[static_cast<std::size_t>(i)];
-      if (v < s.lower_rad) v += kTwoPi * std::ceil((s.lower_rad - v) / kTwoPi);
-      if (v > s.upper_rad) v -= kTwoPi * std::ceil((v - s.upper_rad) / kTwoPi);
-      if (v < s.lower_rad - 1e-12 || v > s.upper_rad + 1e-12) return false;
-    }
-    q[i] = v;
-  }
-  return true;
+/// Joint i shifted by whole turns to the copy nearest reference_i (the start); the limits are applied to the
+/// distinct branches afterwards (turn_copies_within_limits).
+void nearest_turns(const JointVector& reference, JointVector& q) {
+  for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = reference[i] + wrap_pi(q[i] - reference[i]);
 }
 
 bool same_branch(const JointVector& a, const JointVector& b) {
@@ -191,7 +181,8 @@ IkResult ik_numeric(const RobotModel& robot, const Eigen::Isometry3d& pose, cons
   for (const JointVector& start : starts) {
     JointVector q = start;
     best_residual = std::min(best_residual, solve_from(robot, target, q));
-    if (!q.allFinite() || !choose_turns(robot, start, opt.within_limits, q)) continue;
+    if (!q.allFinite()) continue;
+    nearest_turns(start, q);
     if (!reproduces(robot, pose, q, opt.tolerance)) continue;
     bool duplicate = false;
     for (const auto& s : result.solutions) duplicate = duplicate || same_branch(s, q);
@@ -200,10 +191,14 @@ IkResult ik_numeric(const RobotModel& robot, const Eigen::Isometry3d& pose, cons
     if (svd.singularValues().minCoeff() < 1e-6) result.singular = true;
     result.solutions.push_back(q);
   }
+  const std::size_t branches = result.solutions.size();
+  if (opt.within_limits) result.solutions = turn_copies_within_limits(robot, result.solutions);  // as ik_analytic
   if (result.solutions.empty()) {
     std::ostringstream os;
-    os << "no solution found from " << starts.size() << " starts (best residual " << best_residual << ")";
-    if (opt.within_limits) os << " within the joint limits";
+    if (branches > 0)
+      os << "no solution within the joint limits (" << branches << " branches found, all outside)";
+    else
+      os << "no solution found from " << starts.size() << " starts (best residual " << best_residual << ")";
     result.reason = os.str();
   } else {
     result.reason = "ok";

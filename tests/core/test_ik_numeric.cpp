@@ -2,6 +2,7 @@
 // joint limits, seeds, determinism, unreachable poses, several branches of one pose, bad options.
 #include <gmock/gmock.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -47,9 +48,10 @@ void check_reachable_poses(const RobotModel& robot, std::uint64_t seed) {
       ASSERT_TRUE(poses_near(fk(robot, s), pose, 1e-9)) << "k = " << k;
       ASSERT_TRUE(within_limits(robot, s)) << "k = " << k;
     }
+    // Distinct configurations (two of one branch modulo 2 pi are its turn copies inside wide limits).
     for (std::size_t a = 0; a < res.solutions.size(); ++a)
       for (std::size_t b = a + 1; b < res.solutions.size(); ++b)
-        ASSERT_GT(wrapped_distance(res.solutions[a], res.solutions[b]), 1e-6) << "duplicate branch, k = " << k;
+        ASSERT_GT((res.solutions[a] - res.solutions[b]).cwiseAbs().maxCoeff(), 1e-6) << "duplicate, k = " << k;
     total += static_cast<int>(res.solutions.size());
 
     const IkResult seeded = ik_numeric(robot, pose, opt, &q);
@@ -156,6 +158,63 @@ TEST(IkNumeric, NarrowLimitsKeepOnlyTheBranchInside) {
   const IkResult res = ik_numeric(robot, fk(robot, q), opt);
   ASSERT_EQ(res.solutions.size(), 1u) << res.reason;
   EXPECT_LT((res.solutions[0] - q).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(IkNumeric, WithinLimitsAddsEveryTurnCopyInsideTheLimits) {
+  RobotModel robot = load_robot("aubo_i5");
+  robot.joints[5].lower_rad = -2 * M_PI;  // joint 6 may turn twice: every branch has two copies in the limits
+  robot.joints[5].upper_rad = 2 * M_PI;
+  JointVector q(6);
+  q << 0.4, -0.5, 1.3, 0.6, 0.9, -0.7;
+  IkOptions opt;
+  opt.within_limits = true;
+  const IkResult res = ik_numeric(robot, fk(robot, q), opt);
+  ASSERT_FALSE(res.solutions.empty()) << res.reason;
+  ASSERT_EQ(res.solutions.size() % 2, 0u);
+  for (const JointVector& s : res.solutions) {
+    ASSERT_TRUE(within_limits(robot, s));
+    JointVector twin = s;
+    twin[5] += s[5] > 0 ? -2 * M_PI : 2 * M_PI;
+    const bool found = std::any_of(res.solutions.begin(), res.solutions.end(),
+                                   [&](const JointVector& o) { return (o - twin).cwiseAbs().maxCoeff() < 1e-12; });
+    EXPECT_TRUE(found) << "no turn copy of a solution with q6 = " << s[5];
+  }
+  // Exactly the in-limit copies of the branches found without the option (same starts, same order).
+  opt.within_limits = false;
+  const auto expected = turn_copies_within_limits(robot, ik_numeric(robot, fk(robot, q), opt).solutions);
+  ASSERT_EQ(expected.size(), res.solutions.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(expected[k], res.solutions[k]) << k;
+}
+
+TEST(TurnCopies, EveryCombinationInsideTheLimitsInOrder) {
+  RobotModel robot = load_robot("aubo_i5");
+  robot.joints[0].lower_rad = -3 * M_PI;  // q1 = 0.5: copies 0.5 - 2 pi, 0.5, 0.5 + 2 pi
+  robot.joints[0].upper_rad = 3 * M_PI;
+  robot.joints[3].lower_rad = -M_PI;  // q4 = 3: copies 3 - 2 pi, 3
+  robot.joints[3].upper_rad = 3.1;
+  JointVector q(6);
+  q << 0.5, 0.1, 0.2, 3.0, 0.3, 0.4;
+  JointVector outside = q;
+  outside[1] = 3.1;  // beyond joint 2's +-175 deg with no copy inside: dropped
+  const auto copies = turn_copies_within_limits(robot, {q, outside});
+  ASSERT_EQ(copies.size(), 3u);  // q4 = 3 - 2 pi < -pi is outside, so q4 keeps one copy
+  EXPECT_EQ(copies[0], q);  // the solution itself first
+  EXPECT_DOUBLE_EQ(copies[1][0], 0.5 - 2 * M_PI);
+  EXPECT_DOUBLE_EQ(copies[2][0], 0.5 + 2 * M_PI);
+  robot.joints[3].lower_rad = 3 - 2 * M_PI - 0.01;  // now both copies of q4 fit: 3 x 2 combinations
+  const auto six = turn_copies_within_limits(robot, {q});
+  ASSERT_EQ(six.size(), 6u);
+  EXPECT_EQ(six[0], q);
+  EXPECT_DOUBLE_EQ(six[1][0], 0.5 - 2 * M_PI);  // then the first joint varies fastest
+  EXPECT_DOUBLE_EQ(six[1][3], 3 - 2 * M_PI);
+  EXPECT_DOUBLE_EQ(six[2][0], 0.5);
+  EXPECT_DOUBLE_EQ(six[2][3], 3 - 2 * M_PI);
+  EXPECT_DOUBLE_EQ(six[5][0], 0.5 + 2 * M_PI);
+  EXPECT_DOUBLE_EQ(six[5][3], 3.0);
+  for (const auto& c : six) EXPECT_TRUE(within_limits(robot, c));
+  robot.joints[0].lower_rad = -1e9;  // more copies than anyone wants
+  EXPECT_THROW(turn_copies_within_limits(robot, {q}), InfeasibleError);
+  EXPECT_THROW(turn_copies_within_limits(robot, {JointVector::Zero(5)}), InputError);
 }
 
 TEST(IkNumeric, BadOptionsAreInputErrors) {

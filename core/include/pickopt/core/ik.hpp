@@ -44,11 +44,18 @@ class AnalyticIk {
 /// AnalyticIk(robot).solve(pose, opt) for a single pose.
 IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
 /// Numeric IK for any chain: multi-start Levenberg–Marquardt on the pose error (seed_q first, then opt.restarts
-/// random starts in the limits); one solution per branch modulo 2 pi, shifted into the limits when within_limits.
+/// random starts in the limits); one solution per branch modulo 2 pi, each nearest its start, or with
+/// within_limits every +-2 pi copy inside the limits (turn_copies_within_limits, as ik_analytic).
 IkResult ik_numeric(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {},
                     const JointVector* seed_q = nullptr);
 /// Analytic when available, numeric otherwise.
 IkResult ik(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt = {});
+
+/// Each solution with every +-2 pi k copy of its joints that lies inside the joint limits, all combinations, in
+/// order: the solution itself first when it lies inside, then its other copies, the first joint varying fastest
+/// (a solution with no copy inside is dropped). InfeasibleError when the limits admit more than 4096 copies
+/// of one solution; InputError when a solution's size differs from the robot's joint count.
+std::vector<JointVector> turn_copies_within_limits(const RobotModel& robot, const std::vector<JointVector>& solutions);
 
 /// Weighted joint distance sum_i w_i |q_i - r_i| (Zhang: "according to the size of the angle spinor").
 double weighted_joint_distance(const JointVector& q, const JointVector& reference, const Eigen::VectorXd& weights);
