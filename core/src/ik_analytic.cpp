@@ -618,16 +618,13 @@ struct AnalyticIk::Prepared {
   Arm arm;
 };
 
-AnalyticIk::AnalyticIk(const RobotModel& robot) {
+namespace {
+void require_closed_form(const RobotModel& robot) {
   if (!robot.analytic_ik)
     throw InfeasibleError("ik_analytic: robot '" + robot.name +
                           "' has no closed-form IK (analytic_ik: false); use ik_numeric");
-  prepared_ = std::make_shared<const Prepared>(Prepared{robot, read_arm(robot)});
 }
-
-const RobotModel& AnalyticIk::robot() const { return prepared_->robot; }
-
-IkResult AnalyticIk::solve(const Eigen::Isometry3d& pose, const IkOptions& opt) const {
+void check_request(const Eigen::Isometry3d& pose, const IkOptions& opt) {
   if (!(opt.tolerance > 0) || !std::isfinite(opt.tolerance))
     throw InputError({"option", 0, "tolerance"}, std::to_string(opt.tolerance), "IK tolerance must be positive",
                      "> 0 (m and rad)");
@@ -636,11 +633,26 @@ IkResult AnalyticIk::solve(const Eigen::Isometry3d& pose, const IkOptions& opt) 
                      "number of samples of a singular family out of range", "1..4096");
   if (!pose.matrix().allFinite())
     throw InputError({"option", 0, "pose"}, "", "target pose is not finite", "a finite pose");
+}
+}  // namespace
+
+AnalyticIk::AnalyticIk(const RobotModel& robot) {
+  require_closed_form(robot);
+  prepared_ = std::make_shared<const Prepared>(Prepared{robot, read_arm(robot)});
+}
+
+const RobotModel& AnalyticIk::robot() const { return prepared_->robot; }
+
+IkResult AnalyticIk::solve(const Eigen::Isometry3d& pose, const IkOptions& opt) const {
+  check_request(pose, opt);
   return Solver(prepared_->robot, prepared_->arm, pose, opt).run();
 }
 
 IkResult ik_analytic(const RobotModel& robot, const Eigen::Isometry3d& pose, const IkOptions& opt) {
-  return AnalyticIk(robot).solve(pose, opt);
+  require_closed_form(robot);  // as AnalyticIk(robot).solve(pose, opt), without copying the robot
+  check_request(pose, opt);
+  const Arm arm = read_arm(robot);
+  return Solver(robot, arm, pose, opt).run();
 }
 
 }  // namespace pickopt

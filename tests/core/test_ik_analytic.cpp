@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 
@@ -412,6 +413,36 @@ TEST(IkAnalytic, OtherSignPatternsOfTheSameFamily) {
     dh[5] = {-M_PI / 2, 0.0, -0.3, 0.08};
   });
   check_round_trip(robot, 3, 1000);
+}
+
+TEST(IkAnalytic, PreparedSolverEqualsTheOneShotFunctionAndOwnsItsRobot) {
+  auto robot = std::make_unique<RobotModel>(load_robot("rocr6"));
+  const AnalyticIk solver(*robot);
+  Rng rng(5);
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<IkResult> expected;
+  IkOptions opt;
+  opt.within_limits = true;
+  for (int k = 0; k < 200; ++k) {
+    JointVector q(6);
+    for (Eigen::Index i = 0; i < 6; ++i) q[i] = rng.uniform(-M_PI, M_PI);
+    poses.push_back(fk(*robot, q));
+    expected.push_back(ik_analytic(*robot, poses.back(), opt));
+  }
+  robot.reset();  // the prepared solver keeps its own copy
+  EXPECT_EQ(solver.robot().name, "rocr6");
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const IkResult res = solver.solve(poses[k], opt);
+    EXPECT_EQ(res.reason, expected[k].reason);
+    ASSERT_EQ(res.solutions.size(), expected[k].solutions.size()) << k;
+    for (std::size_t b = 0; b < res.solutions.size(); ++b) EXPECT_EQ(res.solutions[b], expected[k].solutions[b]);
+  }
+  RobotModel no_closed_form = load_robot("aubo_i5");
+  no_closed_form.analytic_ik = false;
+  EXPECT_THROW(AnalyticIk{no_closed_form}, InfeasibleError);
+  IkOptions bad;
+  bad.tolerance = -1;
+  EXPECT_THROW(solver.solve(poses[0], bad), InputError);
 }
 
 TEST(IkAnalytic, ErrorsForArmsOutsideTheFamilyAndBadOptions) {
