@@ -1,5 +1,6 @@
 // URDF import: the AUBO-i5 URDF chain against the independent D-H model (FK and Jacobian), fixed-joint
 // folding and continuous limits on a hand-computed arm, and the InputErrors of bad files and requests.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 
 #include <cmath>
@@ -201,6 +202,22 @@ TEST(UrdfChain, UnknownLinksAreInputErrorsListingTheLinks) {
   ASSERT_TRUE(tip.has_value());
   EXPECT_EQ(tip->where().key, "tip_link");
   EXPECT_EQ(tip->value(), "tool9");
+}
+
+TEST(UrdfChain, MoreJointsThanAJointVectorHoldsIsAnInputError) {
+  auto link = [](int i) { return fmt::format("l{}", i); };
+  std::string urdf = R"(<robot name="snake"><link name="l0"/>)";
+  for (int i = 1; i <= kMaxJoints + 1; ++i)
+    urdf += fmt::format(R"(<link name="{1}"/><joint name="j{2}" type="continuous"><parent link="{0}"/>)"
+                        R"(<child link="{1}"/><origin xyz="0.1 0 0"/><axis xyz="0 0 1"/></joint>)",
+                        link(i - 1), link(i), i);
+  urdf += "</robot>";
+  const TempUrdf file(urdf);
+  EXPECT_EQ(load_urdf_chain(file.path(), "l0", link(kMaxJoints)).dof(), static_cast<std::size_t>(kMaxJoints));
+  const auto e = input_error([&] { load_urdf_chain(file.path(), "l0", link(kMaxJoints + 1)); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->where().key, "tip_link");
+  EXPECT_THAT(e->what(), HasSubstr("too many movable joints"));
 }
 
 TEST(UrdfChain, TipAboveTheBaseOrNoMovableJointIsAnInputError) {
