@@ -2,7 +2,6 @@
 //   dp[S][j] = min_{i in S \ {j}} dp[S \ {j}][i] + c(i, j),  dp[{j}][j] = c(origin, j),
 // with the origin the fixed start (or node 0 of a closed tour); an open path with a free start and a fixed
 // end is solved backwards from its end on the transposed costs; a free start and free end has no origin.
-// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
 #include <fmt/format.h>
 
 #include <cmath>

@@ -3,7 +3,6 @@
 // Every move is evaluated by its exact cost change; on asymmetric costs a reversal also re-costs the
 // reversed segment's own edges, in O(1) from prefix sums of the forward and backward edge costs
 // (refreshed in O(n) after each applied move, which is rare compared with evaluations).
-// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
 #include "pickopt/solvers/local_search.hpp"
 
 #include <algorithm>

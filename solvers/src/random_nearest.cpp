@@ -1,6 +1,5 @@
 // `random` (random traversal baseline) and `nearest` (nearest neighbour). Each counts one evaluation per
 // complete route it builds.
-// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
 #include <algorithm>
 
 #include "pickopt/solvers/heuristics.hpp"

@@ -3,10 +3,8 @@
 // from Ts until T < Tf. The route is an array; on a closed tour every position moves and neighbours wrap
 // (Zhang's encoding), on an open path a fixed start/end stays put. Each move is scored by its cost change
 // from the few edges it touches, never by recomputing the route.
-// the instantiation is attributed to options.hpp, so the pragma must enclose its inclusion.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "pickopt/core/errors.hpp"
@@ -69,8 +67,8 @@ bool metropolis(double u, double x) {
   if (u * (1.0 + x) >= 1.0) return false;
   return u < std::exp(-x);
 }
-/// Uniform in [0, 1) from one 32-bit draw. Its 2^-32 resolution is ample for choosing a move kind and for
-/// the Metropolis test (only acceptance probabilities below 2.3e-10 round to zero).
+/// Uniform in [0, 1) from one 32-bit draw. Its 2^-32 resolution is ample for the Metropolis test (only
+/// acceptance probabilities below 2.3e-10 round to zero).
 double draw_unit(Rng& rng) { return rng.next_u32() * 0x1.0p-32; }
 
 /// The annealed route with its move deltas (Zhang's three perturbations) and their application; the end
