@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pickopt/core/fruits.hpp"
+#include "pickopt/core/options.hpp"
 #include "pickopt/core/sequencing.hpp"
 #include "pickopt/solvers/solver.hpp"
 
@@ -22,9 +23,9 @@ pickopt::SequencingProblem disc_problem(std::size_t n, std::uint64_t scene_seed)
   return pickopt::make_problem(model, "disc" + std::to_string(n));
 }
 
-pickopt::Settings settings_of(std::initializer_list<std::pair<const char*, const char*>> kv) {
+pickopt::Settings settings_of(std::initializer_list<const char*> key_values) {
   pickopt::Settings s;
-  for (const auto& [k, v] : kv) s.push_back({k, v, {"bench", 0, k}});
+  for (const char* kv : key_values) s.push_back(pickopt::parse_setting(kv, {"bench", 0, ""}));
   return s;
 }
 
@@ -43,7 +44,7 @@ void run_solver_bench(benchmark::State& state, const std::string& solver, const 
 }
 
 void BM_SaZhangDefaults(benchmark::State& state) {
-  run_solver_bench(state, "sa", settings_of({{"Ts", "3000"}, {"Tf", "0.02"}, {"alpha", "0.99"}, {"M", "150"}}));
+  run_solver_bench(state, "sa", settings_of({"Ts=3000", "Tf=0.02", "alpha=0.99", "M=150"}));
 }
 BENCHMARK(BM_SaZhangDefaults)->Arg(20)->Arg(60)->Unit(benchmark::kMillisecond);
 

@@ -13,7 +13,7 @@
 // Mid == G = M1^-1 T S^-1 (exactly equivalent; M1, S and G are shared by the branches), on the cos/sin pairs
 // whose atan2 are the returned angles. A failing candidate gets a few Gauss-Newton steps on the model's fk()
 // and jacobian() and is dropped if it still fails.
-// Speed (bench/bench_kinematics.cpp, AnalyticIk prepared once per robot): about 0.6 us for all branches of a
+// Speed (bench/bench_kinematics.cpp, AnalyticIk prepared once per robot): 0.64-0.91 us for all branches of a
 // pose. The angles are taken in one batch per pose (atan2_batch); no heap allocation besides the returned
 // vector on the regular path.
 #include <fmt/format.h>
@@ -233,22 +233,8 @@ std::vector<Arc> closing_arcs(double mid, double amp, double mu, double lo, doub
 
 /// The frame after the joint-6 rotation for a tool pose: (base pre_1)^-1 pose (post_6 tool)^-1.
 Eigen::Isometry3d wrist_frame(const Arm& arm, const Eigen::Isometry3d& pose) {
-  if (arm.plain_base && arm.plain_tool) return pose;
-  Eigen::Isometry3d w;
-  w.matrix().row(3) << 0, 0, 0, 1;
-  Eigen::Matrix3d r = pose.linear();
-  Eigen::Vector3d p = pose.translation();
-  if (!arm.plain_tool) {
-    p += r * arm.tool_inv.translation();
-    r = (r * arm.tool_inv.linear()).eval();
-  }
-  if (!arm.plain_base) {
-    p = arm.base_inv.linear() * p + arm.base_inv.translation();
-    r = (arm.base_inv.linear() * r).eval();
-  }
-  w.linear() = r;
-  w.translation() = p;
-  return w;
+  if (arm.plain_base) return arm.plain_tool ? pose : pose * arm.tool_inv;
+  return arm.plain_tool ? arm.base_inv * pose : arm.base_inv * pose * arm.tool_inv;
 }
 
 class Solver {
