@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include "pickopt/core/errors.hpp"
 
 namespace pickopt {
@@ -25,22 +28,40 @@ MatrixCost::MatrixCost(std::size_t n, std::vector<double> row_major, std::string
     if (!std::isfinite(v)) throw InputError({"cost matrix", 0, ""}, std::to_string(v), "non-finite cost", "finite numbers");
 }
 
+std::size_t max_problem_nodes() {
+  static const std::size_t limit = [] {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+    const double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8.0 * (1ull << 30);
+    return static_cast<std::size_t>(std::sqrt(0.5 * bytes / 16.0));  // 16 n^2 bytes within half the memory
+  }();
+  return limit;
+}
+
+void check_problem_size(std::size_t n, const InputError::Where& where) {
+  if (n > max_problem_nodes())
+    throw InputError(where, std::to_string(n),
+                     fmt::format("too many nodes for a dense cost matrix on this machine ({:.1f} GiB needed)",
+                                 16.0 * static_cast<double>(n) * static_cast<double>(n) / static_cast<double>(1ull << 30)),
+                     "<= " + std::to_string(max_problem_nodes()) + " nodes (half the physical memory)");
+}
+
 SequencingProblem make_problem(std::shared_ptr<const CostModel> model, std::string name, int start, EndRule end,
-                               int end_node, std::vector<std::string> labels) {
+                               int end_node, std::vector<std::string> labels, const EndpointSources& where) {
   SequencingProblem p;
   p.name = std::move(name);
   p.n = model->size();
   if (p.n == 0) throw InputError({p.name, 0, "n"}, "0", "a sequencing problem needs at least one node", ">= 1 node");
+  check_problem_size(p.n, {p.name, 0, "n"});
   const int n = static_cast<int>(p.n);
   if (start < -1 || start >= n)
-    throw InputError({"command line", 0, "--start"}, std::to_string(start + 1), "start node out of range",
+    throw InputError(where.start, std::to_string(start + 1), "start node out of range",
                      "1.." + std::to_string(n));
   if (end == EndRule::Fixed) {
     if (end_node < 0 || end_node >= n)
-      throw InputError({"command line", 0, "--end"}, std::to_string(end_node + 1), "end node out of range",
+      throw InputError(where.end, std::to_string(end_node + 1), "end node out of range",
                        "closed, free or 1.." + std::to_string(n));
     if (end_node == start && n > 1)
-      throw InputError({"command line", 0, "--end"}, std::to_string(end_node + 1),
+      throw InputError(where.end, std::to_string(end_node + 1),
                        "a fixed end equal to the start visits that node twice", "another node, or --end closed");
   }
   p.start = start;

@@ -1,6 +1,7 @@
 // Shared text helpers for the file readers (see text_io.hpp).
 #include "pickopt/core/text_io.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -59,14 +60,82 @@ std::vector<std::string> split_trimmed(const std::string& line, char delimiter) 
   return out;
 }
 
+std::string_view strip_bom(std::string_view text) {
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.remove_prefix(3);
+  return text;
+}
+
 std::string read_text_file(const std::string& path, const std::string& what, const std::string& allowed, const std::string& key) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0, key}, path, "is a directory, not a " + what, allowed);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, key}, path, "cannot open " + what, allowed);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxInputFileBytes)
+    throw InputError({path, 0, key}, std::to_string(size) + " bytes", what + " too large",
+                     "at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB");
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxInputFileBytes)  // a pipe or special file has no size up front
+      throw InputError({path, 0, key}, "more than " + std::to_string(kMaxInputFileBytes) + " bytes", what + " too large",
+                       "at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB");
+  }
+  if (in.bad()) throw InputError({path, 0, key}, path, "reading the " + what + " failed", allowed);
+  const std::string_view body = strip_bom(text);
+  if (body.size() != text.size()) text.erase(0, 3);
+  return text;
+}
+
+void check_nesting_depth(std::string_view text, const std::string& source, int max_depth) {
+  int depth = 0, line = 1;
+  bool in_string = false, escaped = false;
+  char quote = 0;
+  for (char c : text) {
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\' && quote == '"') escaped = true;
+      else if (c == quote) in_string = false;
+      continue;
+    }
+    if (c == '"') {  // only double quotes: an apostrophe in a YAML plain scalar is not a string
+      in_string = true;
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth)
+        throw InputError({source, line, "nesting"}, "more than " + std::to_string(max_depth) + " levels",
+                         "nested too deeply", "at most " + std::to_string(max_depth) + " levels of [ ] / { }");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& names) {
+  const std::string w = to_lower(word);
+  std::size_t best = std::string::npos;
+  std::string best_name;
+  for (const auto& name : names) {
+    const std::string n = to_lower(name);
+    // Levenshtein distance, two rows
+    std::vector<std::size_t> prev(n.size() + 1), cur(n.size() + 1);
+    for (std::size_t j = 0; j <= n.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= w.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= n.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (w[i - 1] == n[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    if (prev[n.size()] < best) {
+      best = prev[n.size()];
+      best_name = name;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, w.size() / 3);
+  if (best_name.empty() || best > limit || best_name == word) return "";
+  return "; did you mean '" + best_name + "'?";
 }
 
 }  // namespace pickopt

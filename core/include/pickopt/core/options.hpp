@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt {
 
@@ -53,12 +54,8 @@ class OptionTable {
   OptionTable& real(std::string name, double T::*field, Bound lo, Bound hi, std::string doc) {
     Entry e{name, "real", range_text(lo, hi), doc, {}, {}};
     e.set = [field, lo, hi, name, allowed = e.allowed](T& obj, const std::string& text, const InputError::Where& w) {
-      double v = 0;
-      try {
-        v = parse_finite_double(text, w);
-      } catch (const InputError&) {
-        throw InputError(w, text, "option '" + name + "' is not a finite number", allowed);
-      }
+      // one numeric path (errors.hpp): NaN always refused, inf only where the range is written to include it
+      const double v = parse_real(text, w, -inf, inf, (lo.inclusive && std::isinf(lo.value)) || (hi.inclusive && std::isinf(hi.value)));
       if (!in_range(v, lo, hi)) throw InputError(w, text, "option '" + name + "' out of range", allowed);
       obj.*field = v;
     };
@@ -69,18 +66,9 @@ class OptionTable {
   /// An integer option in [lo, hi].
   template <class I>
   OptionTable& integer(std::string name, I T::*field, long long lo, long long hi, std::string doc) {
-    Entry e{name, "integer", integer_range_text(lo, hi), doc, {}, {}};
-    e.set = [field, lo, hi, name, allowed = e.allowed](T& obj, const std::string& text, const InputError::Where& w) {
-      std::size_t used = 0;
-      long long v = 0;
-      try {
-        v = std::stoll(text, &used);
-      } catch (const std::exception&) {
-        throw InputError(w, text, "option '" + name + "' is not an integer", allowed);
-      }
-      if (used != text.size()) throw InputError(w, text, "option '" + name + "' is not an integer", allowed);
-      if (v < lo || v > hi) throw InputError(w, text, "option '" + name + "' out of range", allowed);
-      obj.*field = static_cast<I>(v);
+    Entry e{name, "integer", pickopt::range_text(lo, hi), doc, {}, {}};
+    e.set = [field, lo, hi](T& obj, const std::string& text, const InputError::Where& w) {
+      obj.*field = static_cast<I>(parse_integer(text, w, lo, hi));  // range-checked, never wrapped
     };
     e.get = [field](const T& obj) { return std::to_string(obj.*field); };
     entries_.push_back(std::move(e));
@@ -88,10 +76,8 @@ class OptionTable {
   }
   OptionTable& boolean(std::string name, bool T::*field, std::string doc) {
     Entry e{name, "bool", "true|false", doc, {}, {}};
-    e.set = [field, name](T& obj, const std::string& text, const InputError::Where& w) {
-      if (text == "true" || text == "1" || text == "yes") obj.*field = true;
-      else if (text == "false" || text == "0" || text == "no") obj.*field = false;
-      else throw InputError(w, text, "option '" + name + "' is not a boolean", "true|false");
+    e.set = [field](T& obj, const std::string& text, const InputError::Where& w) {
+      obj.*field = parse_bool(text, w);
     };
     e.get = [field](const T& obj) { return std::string(obj.*field ? "true" : "false"); };
     entries_.push_back(std::move(e));
@@ -118,7 +104,11 @@ class OptionTable {
   void apply(T& obj, const Settings& settings) const {
     for (const auto& s : settings) {
       const Entry* e = find(s.key);
-      if (!e) throw InputError(s.where, s.key, "unknown option", known_names());
+      if (!e) {
+        std::vector<std::string> names;
+        for (const auto& x : entries_) names.push_back(x.name);
+        throw InputError(s.where, s.key, "unknown option" + did_you_mean(s.key, names), known_names());
+      }
       e->set(obj, s.value, s.where);
     }
   }
@@ -150,20 +140,12 @@ class OptionTable {
       if (e.name == key) return &e;
     return nullptr;
   }
-  static std::string integer_range_text(long long lo, long long hi) {
-    std::string s("[");  // appended piecewise: GCC 12 warns falsely (-Wrestrict, PR 105329) on operator+ chains
-    s.append(std::to_string(lo));
-    s.append(", ");
-    s.append(std::to_string(hi));
-    s.append("]");
-    return s;
-  }
   static bool in_range(double v, Bound lo, Bound hi) {
     const bool above = lo.inclusive ? v >= lo.value : v > lo.value;
     const bool below = hi.inclusive ? v <= hi.value : v < hi.value;
     return above && below;
   }
-  static std::string range_text(Bound lo, Bound hi) {
+  static std::string range_text(Bound lo, Bound hi) {  // "(0, 1]", "[0, inf)": option tables show both ends
     auto num = [](double v) { return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : format_number(v); };
     std::string s(lo.inclusive ? "[" : "(");
     s.append(num(lo.value));

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/errors.hpp"
+
 namespace pickopt {
 
 /// Cost of travelling between visits. Implementations: Euclidean 2-D/3-D, explicit matrix, TSPLIB distances;
@@ -64,10 +66,26 @@ struct SequencingProblem {
   bool closed() const { return end == EndRule::Closed; }
 };
 
+/// Where the start and end of a problem were given (a descriptor's file:line: key, or a command-line option),
+/// so that make_problem's errors point there; core names no command-line flag itself.
+struct EndpointSources {
+  InputError::Where start{"input", 0, "start"};
+  InputError::Where end{"input", 0, "end"};
+};
+
 /// Build a problem from a cost model: caches the matrix, detects symmetry and integrality, validates
-/// start/end (InputError naming --start / --end with the allowed range). Labels default to "1".."n".
+/// start/end (InputError at `where.start` / `where.end` with the allowed range). Labels default to "1".."n".
+/// Refuses (check_problem_size) a model too large for the dense matrix before allocating it.
 SequencingProblem make_problem(std::shared_ptr<const CostModel> model, std::string name, int start = -1,
-                               EndRule end = EndRule::Closed, int end_node = -1, std::vector<std::string> labels = {});
+                               EndRule end = EndRule::Closed, int end_node = -1, std::vector<std::string> labels = {},
+                               const EndpointSources& where = {});
+
+/// Largest node count whose dense cost matrices (the problem's cache and a model's copy: 16 n^2 bytes) fit in
+/// half of this machine's physical memory.
+std::size_t max_problem_nodes();
+/// InputError at `where` (value n, allowed "<= max_problem_nodes()") when n nodes cannot be held; call it
+/// before allocating anything of size n (readers, generators).
+void check_problem_size(std::size_t n, const InputError::Where& where);
 
 /// Cost of a route (a permutation of all nodes) under the problem's end rule, from the cached matrix.
 double route_cost(const SequencingProblem& p, const std::vector<int>& order);

@@ -9,6 +9,10 @@
 
 namespace pickopt::experiments {
 
+/// Most independent runs one solve or descriptor entry may ask for (a documented maximum: more is refused
+/// with exit 2 rather than growing memory without bound). Zhang et al. use 10.
+inline constexpr std::size_t kMaxRuns = 10000;
+
 struct RunSpec {
   std::string solver;
   Settings settings;
