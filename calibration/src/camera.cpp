@@ -8,6 +8,7 @@
 #include <set>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/yaml_input.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/core/options.hpp"
 
@@ -101,12 +102,7 @@ void validate_intrinsics(const CameraIntrinsics& k, const std::string& source) {
 }
 
 CameraIntrinsics intrinsics_from_yaml(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({source, e.mark.line + 1, ""}, "", "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = load_yaml(yaml_text, source);
   const std::string allowed_keys = "width, height, fx, fy, cx, cy, distortion";
   if (!root.IsMap()) throw InputError({source, 1, ""}, "", "camera intrinsics must be a YAML mapping", allowed_keys);
   auto where = [&](const YAML::Node& n, const std::string& key) {

@@ -68,6 +68,26 @@ PointSetCondition check_point_set(const PointPairs& pairs, std::vector<std::stri
   return cam;
 }
 
+bool check_handedness(const PointPairs& pairs, std::vector<std::string>& warnings) {
+  if (pairs.size() < 4) return false;  // three points always fit a rotation and its mirror alike
+  const Eigen::Vector3d mc = pairs.camera.rowwise().mean(), mb = pairs.base.rowwise().mean();
+  const Eigen::Matrix3Xd c = pairs.camera.colwise() - mc, b = pairs.base.colwise() - mb;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(b * c.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d U = svd.matrixU(), V = svd.matrixV();
+  auto rms = [&](const Eigen::Matrix3d& R) { return std::sqrt((R * c - b).squaredNorm() / static_cast<double>(c.cols())); };
+  // Kabsch: U V^T is the best orthogonal map; when it is a reflection, U diag(1, 1, -1) V^T is the best rotation
+  const Eigen::Matrix3d best = U * V.transpose();
+  if (best.determinant() > 0) return false;
+  const Eigen::Matrix3d D = Eigen::Vector3d(1, 1, -1).asDiagonal();
+  const double rigid = rms(U * D * V.transpose()), mirror = rms(best);
+  if (!(rigid > 3 * mirror)) return false;
+  warnings.push_back(fmt::format(
+      "the point pairs are mirrored: a reflection fits them with RMS {:.3g} mm, the best rigid transform only "
+      "{:.3g} mm; one camera axis is probably flipped (a left-handed camera frame or a sign error in cx, cy or cz)",
+      1e3 * mirror, 1e3 * rigid));
+  return true;
+}
+
 std::vector<double> pair_residuals(const PointPairs& pairs, const Eigen::Matrix3d& A, const Eigen::Vector3d& t) {
   std::vector<double> r(pairs.size());
   for (std::size_t i = 0; i < r.size(); ++i) {

@@ -12,20 +12,23 @@
 
 #include "pickopt/calibration/handeye_io.hpp"
 #include "pickopt/core/text_io.hpp"
+#include "pickopt/core/yaml_input.hpp"
 
 namespace pickopt::calibration {
 namespace {
 
 std::string read_text(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) {
-    const bool exists = std::filesystem::exists(path);
-    throw InputError({path, 0, ""}, path, exists ? "cannot open the pose file" : "pose file not found",
-                     "a readable MoveIt .json, OpenCV .yml or .csv pose file");
-  }
-  std::ostringstream os;
-  os << is.rdbuf();
-  return os.str();
+  // the one text reader: directories, missing files, oversized files and byte-order marks handled there
+  return read_text_file(path, "pose file", "a readable MoveIt .json, OpenCV .yml or .csv pose file", "");
+}
+
+/// What a JSON value is, for messages: untrusted input is never dumped (a deep value would recurse).
+std::string json_brief(const nlohmann::json& j) {
+  if (j.is_array()) return fmt::format("an array of {}", j.size());
+  if (j.is_object()) return fmt::format("an object of {} keys", j.size());
+  if (j.is_string()) return "a string";
+  if (j.is_number()) return fmt::format("{}", j.get<double>());
+  return j.type_name();
 }
 
 /// A checked rigid transform from a row-major 4x4; the rotation is re-projected onto SO(3) after the check.
@@ -98,18 +101,18 @@ std::vector<int> top_level_element_lines(const std::string& text) {
 Eigen::Matrix4d json_matrix(const nlohmann::json& j, const InputError::Where& where) {
   std::vector<double> v;
   auto number = [&](const nlohmann::json& x) {
-    if (!x.is_number()) throw InputError(where, x.dump(), "matrix entry is not a number", "16 numbers, row-major");
+    if (!x.is_number()) throw InputError(where, json_brief(x), "matrix entry is not a number", "16 numbers, row-major");
     v.push_back(x.get<double>());
   };
   if (j.is_array() && j.size() == 4 && std::all_of(j.begin(), j.end(), [](const nlohmann::json& r) { return r.is_array(); })) {
     for (const auto& row : j) {
-      if (row.size() != 4) throw InputError(where, row.dump(), "matrix row does not hold 4 numbers", "4x4 nested arrays");
+      if (row.size() != 4) throw InputError(where, json_brief(row), "matrix row does not hold 4 numbers", "4x4 nested arrays");
       for (const auto& x : row) number(x);
     }
   } else if (j.is_array() && j.size() == 16) {
     for (const auto& x : j) number(x);
   } else {
-    throw InputError(where, j.dump().substr(0, 60), "not a 4x4 matrix", "[[r00,r01,r02,t0],...,[0,0,0,1]] or 16 numbers");
+    throw InputError(where, json_brief(j), "not a 4x4 matrix", "[[r00,r01,r02,t0],...,[0,0,0,1]] or 16 numbers");
   }
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
@@ -126,11 +129,7 @@ YAML::Node load_opencv_yaml(const std::string& path) {
     const auto eol = text.find('\n');
     text.replace(0, eol == std::string::npos ? text.size() : eol, "");
   }
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({path, e.mark.line + 1, ""}, "", "malformed YAML: " + e.msg, "OpenCV FileStorage YAML");
-  }
+  return load_yaml(text, path);
 }
 
 Eigen::Matrix4d opencv_matrix(const YAML::Node& node, const std::string& path, const std::string& key) {
@@ -275,6 +274,7 @@ std::vector<PosePair> read_pose_pairs(const std::string& path, const std::string
 
 std::vector<PosePair> read_moveit_pose_samples(const std::string& path) {
   const std::string text = read_text(path);
+  check_nesting_depth(text, path);  // before the parser (and any message) recurses into hostile depth
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -293,7 +293,7 @@ std::vector<PosePair> read_moveit_pose_samples(const std::string& path) {
     const int line = i < lines.size() ? lines[i] : 0;
     const auto& s = j[i];
     if (!s.is_array() || s.size() != 2)
-      throw InputError({path, line, fmt::format("sample {}", i)}, s.dump().substr(0, 60), "a sample is not a pair of poses",
+      throw InputError({path, line, fmt::format("sample {}", i)}, json_brief(s), "a sample is not a pair of poses",
                        "[eef_wrt_world 4x4, object_wrt_sensor 4x4]");
     PosePair p;
     p.flange_in_base = checked_pose(json_matrix(s[0], {path, line, fmt::format("sample {} eef_wrt_world", i)}),

@@ -58,6 +58,7 @@ PointCalibration calibrate_points(const PointPairs& pairs, const CalibrationRequ
                      "too few point pairs for " + method.name(),
                      fmt::format("at least {} non-collinear pairs", method.min_pairs()));
   check_point_set(pairs, out.warnings);
+  check_handedness(pairs, out.warnings);
 
   const InlierSearch search = find_inliers(method, pairs, request.outliers);
   out.inliers = search.inliers;

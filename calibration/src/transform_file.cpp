@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/yaml_input.hpp"
 #include "pickopt/core/text_io.hpp"
 
 namespace pickopt::calibration {
@@ -51,12 +52,7 @@ std::string static_transform_yaml(const StaticTransform& tf) {
 }
 
 StaticTransform static_transform_from_yaml(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({source, e.mark.line + 1, ""}, "", "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = load_yaml(text, source);
   const std::string layout = "header.frame_id, child_frame_id, transform.translation.{x,y,z}, transform.rotation.{x,y,z,w}";
   if (!root.IsMap()) throw InputError({source, 1, ""}, "", "a calibration file must be a YAML mapping", layout);
   auto where = [&](const YAML::Node& n, const std::string& key) { return InputError::Where{source, n.Mark().line + 1, key}; };

@@ -111,7 +111,9 @@ double parse_finite_double(const std::string& text, const InputError::Where& whe
 
 double parse_real(std::string_view text, const InputError::Where& where, double lo, double hi, bool allow_inf) {
   const std::string t = trimmed(text);
-  const std::string allowed = fmt::format("{} {}", allow_inf ? "a number or inf" : "a finite number", range_text(lo, hi));
+  const std::string range = range_text(lo, hi);
+  const std::string allowed = fmt::format("{}{}{}", allow_inf ? "a number or inf" : "a finite number",
+                                          range == "(any)" ? "" : " ", range == "(any)" ? "" : range);
   double v = 0;
   const std::string lower = [&] {
     std::string s = t;
@@ -131,7 +133,7 @@ double parse_real(std::string_view text, const InputError::Where& where, double 
       throw InputError(where, std::string(text), "not a number", allowed);
     if (r.ec == std::errc::result_out_of_range || std::isnan(v) || std::isinf(v)) {
       // from_chars parses "nan" and overflowing literals; neither is a usable value here
-      throw InputError(where, std::string(text), std::isnan(v) ? "not a number (NaN)" : "not finite", allowed);
+      throw InputError(where, std::string(text), std::isnan(v) ? "not finite (NaN)" : "not finite", allowed);
     }
   }
   if (!(v >= lo && v <= hi)) throw InputError(where, std::string(text), "out of range", allowed);

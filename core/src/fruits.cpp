@@ -1,6 +1,9 @@
 // Fruit sets: CSV reader/writer, the generated picking disc of Zhang et al. 2024 (section 4.1), Euclidean costs.
 #include "pickopt/core/fruits.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -24,9 +27,7 @@ std::string shortest(double v) {
 }  // namespace
 
 std::vector<Fruit> parse_fruits_csv(const std::string& text_in, const std::string& source) {
-  std::string text = text_in;
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 byte-order mark from spreadsheets
-  const auto lines = split_lines(text);
+  const auto lines = split_lines(std::string(strip_bom(text_in)));
   const std::vector<std::string> names = {"id", "x", "y", "z", "mass_g"};
 
   std::size_t i = 0;
@@ -74,6 +75,35 @@ std::vector<Fruit> parse_fruits_csv(const std::string& text_in, const std::strin
   return fruits;
 }
 
+std::vector<std::string> fruit_plausibility_warnings(const std::vector<Fruit>& fruits, const std::string& source) {
+  constexpr double kReach_m = 5.0;       // no picking arm reaches further; mm coordinates of a 1 m arm are ~1000
+  constexpr double kOutlierFactor = 20;  // a row in mm among metres is ~1000x further than the others
+  std::vector<std::string> out;
+  if (fruits.empty()) return out;
+  std::vector<double> dist;
+  for (const auto& f : fruits) dist.push_back(f.position_m.norm());
+  std::vector<double> sorted = dist;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  if (median > kReach_m) {
+    out.push_back(fmt::format("{}: the fruits lie {:.4g} m from the base (median); the file must be in metres and "
+                              "these values look like millimetres (divide by 1000)", printable(source), median));
+    return out;
+  }
+  std::string rows;
+  int count = 0;
+  for (std::size_t i = 0; i < fruits.size(); ++i)
+    if (dist[i] > kReach_m && dist[i] > kOutlierFactor * std::max(median, 1e-3)) {
+      if (count < 5) rows += fmt::format("{}id {} ({:.4g} m)", count ? ", " : "", printable(fruits[i].id, 40), dist[i]);
+      ++count;
+    }
+  if (count)
+    out.push_back(fmt::format("{}: {} fruit{} far beyond the others (median {:.3g} m): {}{}; millimetres among "
+                              "metres?", printable(source), count, count > 1 ? "s lie" : " lies", median, rows,
+                              count > 5 ? ", ..." : ""));
+  return out;
+}
+
 std::vector<Fruit> read_fruits_csv(const std::string& path) {
   return parse_fruits_csv(read_text_file(path, "fruit CSV file", "a readable CSV file"), path);
 }
@@ -107,6 +137,7 @@ std::vector<Fruit> generate_fruits_disc(std::size_t n, double radius_m, double h
   if (!std::isfinite(radius_m) || radius_m <= 0)
     throw InputError({"option", 0, "radius_m"}, std::to_string(radius_m), "disc radius must be positive", "> 0 m");
   if (!std::isfinite(height_m)) throw InputError({"option", 0, "height_m"}, std::to_string(height_m), "height must be finite", "a finite height in m");
+  check_problem_size(n, {"option", 0, "fruits"});  // before allocating n fruits
   Rng rng(seed);
   std::vector<Fruit> fruits(n);
   for (std::size_t k = 0; k < n; ++k) {

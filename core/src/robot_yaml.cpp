@@ -6,6 +6,7 @@
 #include <set>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/yaml_input.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/core/robot_io.hpp"
 
@@ -111,12 +112,7 @@ JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& pa
 
 RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& source) {
   Reader r{source};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({source, e.mark.line + 1, ""}, "", "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = load_yaml(yaml_text, source);
   if (!root.IsMap()) throw InputError({source, 1, ""}, "", "a robot description must be a YAML mapping");
   r.only_keys(root, {"name", "description", "convention", "analytic_ik", "reach_m", "dh", "joints", "base", "tool"}, "");
   RobotModel m;

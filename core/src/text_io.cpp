@@ -69,7 +69,10 @@ std::string read_text_file(const std::string& path, const std::string& what, con
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0, key}, path, "is a directory, not a " + what, allowed);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, key}, path, "cannot open " + what, allowed);
+  if (!in) {
+    const bool exists = std::filesystem::exists(path, ec);
+    throw InputError({path, 0, key}, path, exists ? "cannot open " + what : "cannot open " + what + ": file not found", allowed);
+  }
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxInputFileBytes)
     throw InputError({path, 0, key}, std::to_string(size) + " bytes", what + " too large",

@@ -282,6 +282,7 @@ class TspParser {
         throw InputError(at(line, k.key), k.value, "DIMENSION must be a positive integer",
                          "1.." + std::to_string(kMaxDimension));
       n_ = static_cast<std::size_t>(d);
+      check_problem_size(n_, at(line, k.key));  // refuse what the dense matrix cannot hold, before reading on
     } else if (k.key == "EDGE_WEIGHT_TYPE") {
       Metric m{};
       if (v != "EXPLICIT" && !metric_of(v, m))
@@ -379,6 +380,13 @@ class TspParser {
       throw InputError(at(key_line_["DIMENSION"], "DIMENSION"), std::to_string(n_), "too many nodes for an explicit matrix",
                        "1.." + std::to_string(kMaxExplicitDimension));
     MatrixCursor cell(format_, n_);
+    // Each weight takes at least two bytes (a digit and a separator): refuse a short file before allocating n^2.
+    std::size_t bytes_left = 0;
+    for (std::size_t k = header_index + 1; k < lines_.size(); ++k) bytes_left += lines_[k].size() + 1;
+    if (cell.total() > (bytes_left + 1) / 2)
+      throw InputError(at(last_line(), key), std::to_string(bytes_left) + " bytes left",
+                       "too few edge weights: the rest of the file cannot hold " + std::to_string(cell.total()) + " numbers",
+                       std::to_string(cell.total()) + " numbers for " + format_ + " with DIMENSION = " + std::to_string(n_));
     matrix_.assign(n_ * n_, 0.0);
     const std::string want = std::to_string(cell.total()) + " numbers for " + format_ + " with DIMENSION = " + std::to_string(n_);
     std::size_t count = 0;

@@ -1,6 +1,8 @@
 // The one YAML loader with its guards (see yaml_input.hpp).
 #include "pickopt/core/yaml_input.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <utility>
 
 #include "pickopt/core/text_io.hpp"
@@ -49,6 +51,9 @@ YAML::Node load_yaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard (about 500 block levels) says "bad file"
+    throw InputError({source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "nesting"}, "", "nested too deeply",
+                     "at most " + std::to_string(kMaxNestingDepth) + " levels");
   } catch (const YAML::Exception& e) {
     // yaml-cpp's own messages name no input bytes beyond what printable() escapes in InputError
     throw InputError({source, e.mark.line >= 0 ? e.mark.line + 1 : 0, ""}, "", "YAML syntax error: " + e.msg);

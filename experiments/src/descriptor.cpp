@@ -9,7 +9,9 @@
 #include <set>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/sequencing.hpp"
 #include "pickopt/core/text_io.hpp"
+#include "pickopt/core/yaml_input.hpp"
 #include "pickopt/experiments/cli.hpp"
 
 namespace pickopt::embedded {
@@ -19,34 +21,13 @@ const std::map<std::string, std::string>& descriptor_files();  // generated from
 namespace pickopt::experiments {
 namespace {
 
-struct Ctx {
-  std::string source;
-  InputError::Where at(const YAML::Node& n, const std::string& key) const {
-    const auto m = n.Mark();
-    return {source, m.is_null() ? 0 : m.line + 1, key};
+// Descriptor reading on the shared YAML reader (core/yaml_input.hpp): guarded load, typed values, file:line.
+struct Ctx : YamlReader {
+  std::uint64_t count(const YAML::Node& n, const std::string& key, std::uint64_t min,
+                      std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) const {
+    return YamlReader::count(n, key, min, max);
   }
-  void only(const YAML::Node& map, const std::set<std::string>& keys, const std::string& path) const {
-    if (!map.IsMap()) throw InputError(at(map, path), "", "expected a mapping");
-    for (const auto& kv : map) {
-      const auto k = kv.first.as<std::string>();
-      if (!keys.count(k)) {
-        std::string list;
-        for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
-        throw InputError({source, kv.first.Mark().line + 1, path.empty() ? k : path + "." + k}, k, "unknown key", list);
-      }
-    }
-  }
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) throw InputError(at(n, key), "", "expected a scalar value");
-    return n.Scalar();
-  }
-  double number(const YAML::Node& n, const std::string& key) const { return parse_finite_double(text(n, key), at(n, key)); }
-  std::uint64_t count(const YAML::Node& n, const std::string& key, std::uint64_t min) const {
-    const std::string s = text(n, key);
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || std::stoull(s) < min)
-      throw InputError(at(n, key), s, "expected a whole number", ">= " + std::to_string(min));
-    return std::stoull(s);
-  }
+  double number(const YAML::Node& n, const std::string& key) const { return real(n, key); }
 };
 
 std::string resolve(const std::string& base, const std::string& p) {
@@ -57,13 +38,8 @@ std::string resolve(const std::string& base, const std::string& p) {
 }  // namespace
 
 ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::string& source, const std::string& base_dir) {
-  Ctx c{source};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({source, e.mark.line + 1, ""}, "", "YAML syntax error: " + e.msg);
-  }
+  Ctx c{{source}};
+  const YAML::Node root = load_yaml(yaml_text, source);
   c.only(root, {"name", "description", "problem", "seed", "reference", "entries", "budget"}, "");
   ExperimentDescriptor d;
   d.source = source;
@@ -75,24 +51,39 @@ ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::s
   c.only(prob, {"instance", "fruits", "generate", "metric", "start", "end"}, "problem");
   if (prob["instance"]) d.problem.instance = resolve(base_dir, c.text(prob["instance"], "problem.instance"));
   if (prob["fruits"]) d.problem.fruits = resolve(base_dir, c.text(prob["fruits"], "problem.fruits"));
+  d.problem.where.source = c.at(prob, "problem");
+  d.problem.where.source.key = "problem.instance/fruits/generate";
   if (const YAML::Node g = prob["generate"]) {
     c.only(g, {"fruits", "radius_m", "height_m", "seed"}, "problem.generate");
     if (!g["fruits"]) throw InputError(c.at(g, "problem.generate.fruits"), "", "missing key", "number of fruits >= 1");
-    d.problem.generate_n = c.count(g["fruits"], "problem.generate.fruits", 1);
-    if (g["radius_m"]) d.problem.radius_m = c.number(g["radius_m"], "problem.generate.radius_m");
+    d.problem.generate_n = c.count(g["fruits"], "problem.generate.fruits", 1, max_problem_nodes());
+    if (g["radius_m"]) {
+      d.problem.radius_m = c.number(g["radius_m"], "problem.generate.radius_m");
+      if (!(d.problem.radius_m > 0))
+        throw InputError(c.at(g["radius_m"], "problem.generate.radius_m"), c.text(g["radius_m"], ""), "must be positive", "> 0 m");
+    }
     if (g["height_m"]) d.problem.height_m = c.number(g["height_m"], "problem.generate.height_m");
     if (g["seed"]) d.problem.scene_seed = c.count(g["seed"], "problem.generate.seed", 0);
-    if (!(d.problem.radius_m > 0)) throw InputError(c.at(g["radius_m"], "problem.generate.radius_m"), std::to_string(d.problem.radius_m), "must be positive", "> 0 m");
   }
-  if (prob["metric"]) d.problem.metric = c.text(prob["metric"], "problem.metric");
-  if (prob["start"]) d.problem.start = c.text(prob["start"], "problem.start");
-  if (prob["end"]) d.problem.end = c.text(prob["end"], "problem.end");
+  if (prob["metric"]) {
+    d.problem.metric = c.text(prob["metric"], "problem.metric");
+    d.problem.where.metric = c.at(prob["metric"], "problem.metric");
+  }
+  if (prob["start"]) {
+    d.problem.start = c.text(prob["start"], "problem.start");
+    d.problem.where.start = c.at(prob["start"], "problem.start");
+  }
+  if (prob["end"]) {
+    d.problem.end = c.text(prob["end"], "problem.end");
+    d.problem.where.end = c.at(prob["end"], "problem.end");
+  }
+  check_problem_spec(d.problem);  // sources, metric and end rule now, with the descriptor's lines
   const std::uint64_t seed = root["seed"] ? c.count(root["seed"], "seed", 0) : 1;
   solvers::Budget budget;
   if (const YAML::Node b = root["budget"]) {
     c.only(b, {"max_evaluations", "max_time_s"}, "budget");
     if (b["max_evaluations"]) budget.max_evaluations = c.count(b["max_evaluations"], "budget.max_evaluations", 0);
-    if (b["max_time_s"]) budget.max_time_s = c.number(b["max_time_s"], "budget.max_time_s");
+    if (b["max_time_s"]) budget.max_time_s = c.real(b["max_time_s"], "budget.max_time_s", 0.0);
   }
   const YAML::Node entries = root["entries"];
   if (!entries || !entries.IsSequence() || entries.size() == 0)
@@ -112,14 +103,14 @@ ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::s
       throw InputError(c.at(e["solver"], path + ".solver"), entry.run.solver, "unknown solver", registry.names());
     }
     entry.label = e["label"] ? c.text(e["label"], path + ".label") : entry.run.solver;
-    entry.run.runs = e["runs"] ? c.count(e["runs"], path + ".runs", 1) : 1;
+    entry.run.runs = e["runs"] ? c.count(e["runs"], path + ".runs", 1, kMaxRuns) : 1;
     entry.run.seed = seed;
     entry.run.budget = budget;
-    if (e["bound"]) entry.run.bound = c.text(e["bound"], path + ".bound") == "true";
+    if (e["bound"]) entry.run.bound = c.boolean(e["bound"], path + ".bound");
     if (const YAML::Node set = e["set"]) {
       if (!set.IsMap()) throw InputError(c.at(set, path + ".set"), "", "expected a mapping of solver options", "{key: value}");
       for (const auto& kv : set) {
-        const std::string k = kv.first.as<std::string>();
+        const std::string k = kv.first.Scalar();
         entry.run.settings.push_back({k, c.text(kv.second, path + ".set." + k), {source, kv.first.Mark().line + 1, path + ".set." + k}});
       }
     }

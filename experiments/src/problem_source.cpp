@@ -8,19 +8,26 @@
 
 namespace pickopt::experiments {
 namespace {
-int find_label(const std::vector<std::string>& labels, const std::string& id, const std::string& option) {
+int find_label(const std::vector<std::string>& labels, const std::string& id, const InputError::Where& where) {
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (labels[i] == id) return static_cast<int>(i);
-  throw InputError({"command line", 0, option}, id, "no node with this id",
+  throw InputError(where, id, "no node with this id",
                    labels.empty() ? std::string("a node id") : "a node id (" + labels.front() + " .. " + labels.back() + ")");
 }
 }  // namespace
 
-SequencingProblem build_problem(const ProblemSpec& spec) {
+void check_problem_spec(const ProblemSpec& spec) {
   const int sources = !spec.instance.empty() + !spec.fruits.empty() + (spec.generate_n > 0);
   if (sources != 1)
-    throw InputError({"command line", 0, "--instance/--fruits"}, std::to_string(sources) + " given",
-                     "exactly one problem source is needed", "--instance FILE.tsp or --fruits FILE.csv");
+    throw InputError(spec.where.source, std::to_string(sources) + " given", "exactly one problem source is needed",
+                     "a TSPLIB instance, a fruit CSV or a generated fruit set");
+  if (spec.instance.empty() && spec.metric != "2d" && spec.metric != "3d")
+    throw InputError(spec.where.metric, spec.metric, "unknown metric", "2d, 3d");
+  if (spec.generate_n > 0) check_problem_size(spec.generate_n, spec.where.source);
+}
+
+SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings) {
+  check_problem_spec(spec);
   std::shared_ptr<const CostModel> model;
   std::vector<std::string> labels;
   std::string name;
@@ -33,15 +40,16 @@ SequencingProblem build_problem(const ProblemSpec& spec) {
     std::vector<Fruit> fruits;
     if (!spec.fruits.empty()) {
       fruits = read_fruits_csv(spec.fruits);
+      if (warnings) {
+        const auto w = fruit_plausibility_warnings(fruits, spec.fruits);
+        warnings->insert(warnings->end(), w.begin(), w.end());
+      }
       name = std::filesystem::path(spec.fruits).stem().string();
     } else {
       fruits = generate_fruits_disc(spec.generate_n, spec.radius_m, spec.height_m, spec.scene_seed);
       name = "disc" + std::to_string(spec.generate_n) + "-seed" + std::to_string(spec.scene_seed);
     }
-    int dims = 0;
-    if (spec.metric == "2d") dims = 2;
-    else if (spec.metric == "3d") dims = 3;
-    else throw InputError({"command line", 0, "--metric"}, spec.metric, "unknown metric", "2d, 3d");
+    const int dims = spec.metric == "3d" ? 3 : 2;
     std::vector<Eigen::Vector3d> pts;
     for (const auto& f : fruits) {
       pts.push_back(f.position_m);
@@ -49,16 +57,16 @@ SequencingProblem build_problem(const ProblemSpec& spec) {
     }
     model = std::make_shared<EuclideanCost>(std::move(pts), dims);
   }
-  const int start = spec.start.empty() ? -1 : find_label(labels, spec.start, "--start");
+  const int start = spec.start.empty() ? -1 : find_label(labels, spec.start, spec.where.start);
   EndRule end = EndRule::Closed;
   int end_node = -1;
   if (spec.end == "closed") end = EndRule::Closed;
   else if (spec.end == "free") end = EndRule::Free;
   else {
     end = EndRule::Fixed;
-    end_node = find_label(labels, spec.end, "--end");
+    end_node = find_label(labels, spec.end, spec.where.end);
   }
-  return make_problem(model, name, start, end, end_node, labels);
+  return make_problem(model, name, start, end, end_node, labels, {spec.where.start, spec.where.end});
 }
 
 }  // namespace pickopt::experiments

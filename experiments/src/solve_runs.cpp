@@ -15,34 +15,41 @@ const RunRecord& SolveSummary::best() const {
 }
 
 SolveSummary solve_runs(const SequencingProblem& problem, const RunSpec& spec) {
-  if (spec.runs == 0) throw InputError({"command line", 0, "--runs"}, "0", "need at least one run", ">= 1");
+  if (spec.runs == 0 || spec.runs > kMaxRuns)
+    throw InputError({"input", 0, "runs"}, std::to_string(spec.runs), "run count out of range",
+                     "[1, " + std::to_string(kMaxRuns) + "]");
   const auto& registry = solvers::SolverRegistry::builtin();
   SolveSummary s;
   s.solver = spec.solver;
-  for (std::size_t r = 0; r < spec.runs; ++r) {
-    const std::uint64_t seed = spec.seed + r;
-    s.runs.push_back({seed, solvers::run_solver(registry, spec.solver, spec.settings, problem, spec.budget, seed)});
-  }
-  double sum = 0, sq = 0, rt = 0;
+  s.runs.reserve(spec.runs);
+  // Running statistics (Welford): no second pass, no cancellation in the variance.
+  double mean = 0, m2 = 0, rt = 0;
   std::size_t ok = 0;
   s.best_cost = std::numeric_limits<double>::infinity();
-  for (const auto& run : s.runs) {
+  for (std::size_t r = 0; r < spec.runs; ++r) {
+    const std::uint64_t seed = spec.seed + r;
+    RunRecord run{seed, solvers::run_solver(registry, spec.solver, spec.settings, problem, spec.budget, seed)};
+    run.result.trace.clear();  // a run's trace is not reported here; it would grow memory with the run count
+    run.result.trace.shrink_to_fit();
     const auto& res = run.result;
-    if (res.termination == solvers::Termination::Failed) continue;
-    ++ok;
-    sum += res.cost;
-    sq += res.cost * res.cost;
-    rt += res.runtime_s;
-    s.best_cost = std::min(s.best_cost, res.cost);
-    if (res.lower_bound > s.lower_bound) {
-      s.lower_bound = res.lower_bound;
-      s.bound_method = spec.solver;
+    if (res.termination != solvers::Termination::Failed) {
+      ++ok;
+      const double delta = res.cost - mean;
+      mean += delta / static_cast<double>(ok);
+      m2 += delta * (res.cost - mean);
+      rt += res.runtime_s;
+      s.best_cost = std::min(s.best_cost, res.cost);
+      if (res.lower_bound > s.lower_bound) {
+        s.lower_bound = res.lower_bound;
+        s.bound_method = spec.solver;
+      }
+      s.proven_optimal = s.proven_optimal || res.proven_optimal;
     }
-    s.proven_optimal = s.proven_optimal || res.proven_optimal;
+    s.runs.push_back(std::move(run));
   }
   if (ok == 0) throw InfeasibleError("every run of solver '" + spec.solver + "' failed: " + s.runs.front().result.message);
-  s.mean_cost = sum / static_cast<double>(ok);
-  s.std_cost = ok > 1 ? std::sqrt(std::max(0.0, (sq - sum * sum / static_cast<double>(ok)) / static_cast<double>(ok - 1))) : 0.0;
+  s.mean_cost = mean;
+  s.std_cost = ok > 1 ? std::sqrt(std::max(0.0, m2 / static_cast<double>(ok - 1))) : 0.0;
   s.mean_runtime_s = rt / static_cast<double>(ok);
   if (spec.bound) {
     std::string method;

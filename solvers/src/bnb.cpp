@@ -343,6 +343,9 @@ const OptionTable<BranchAndBoundOptions>& BranchAndBoundOptions::table() {
     o.choice("asymmetric_bound", &BranchAndBoundOptions::asymmetric_bound, {"auto", "assignment", "1-tree"},
              "bound for asymmetric costs: assignment (Carpaneto-Toth), 1-tree of the symmetric 2n-node transform, "
              "or auto (the stronger at the root)");
+    o.real("default_time_s", &BranchAndBoundOptions::default_time_s, o.closed(0), o.closed(1e9),
+           "wall-time limit in s when --max-time / budget.max_time_s is not given (0 = search until proven: "
+           "may take hours beyond ~200 nodes); the result then reports the gap");
     return o;
   }();
   return t;
@@ -350,7 +353,9 @@ const OptionTable<BranchAndBoundOptions>& BranchAndBoundOptions::table() {
 
 void BranchAndBoundOptions::validate() const {}  // every option is independent of the others
 
-SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budget& given, Rng& rng) const {
+  Budget budget = given;  // a default time limit, so that an exact search never runs for hours unasked
+  if (budget.max_time_s <= 0 && options_.default_time_s > 0) budget.max_time_s = options_.default_time_s;
   Progress progress(budget);
   if (p.n <= 3) {  // at most two routes: nothing to branch on
     const std::vector<int> route = enumerate_best_route(p);

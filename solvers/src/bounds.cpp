@@ -1024,6 +1024,7 @@ double lower_bound(const SequencingProblem& p, const Budget& budget, std::string
   const ClosedTourForm f = closed_tour_form(p);
   Budget b = budget;
   b.target_cost = -kInf;  // a target cost means nothing to a bound
+  if (b.max_time_s <= 0) b.max_time_s = kDefaultBoundTime_s;
   Progress progress(b);
   Rng rng(0x5eed, 0);
   std::vector<int> tour = tour_from_route(f, greedy_route(p));

@@ -50,16 +50,25 @@ const OptionTable<NearestOptions>& NearestOptions::table() {
   static const OptionTable<NearestOptions> t = [] {
     OptionTable<NearestOptions> tab;
     tab.integer("starts", &NearestOptions::starts, 0, 100000000,
-                "start nodes tried when the start is free, evenly spread; 0 = every node (O(n^3))");
+                "start nodes tried when the start is free, evenly spread; 0 = automatic: every node up to n = 464, "
+                "else floor(1e8 / n^2) (each start costs O(n^2))");
     return tab;
   }();
   return t;
 }
 
+std::size_t NearestOptions::auto_starts(std::size_t n) {
+  constexpr double kWork = 1e8;  // O(n^2) per start: 1e8 steps is well under a second
+  const double nd = static_cast<double>(n);
+  if (nd * nd * nd <= kWork) return n;
+  return std::max<std::size_t>(1, static_cast<std::size_t>(kWork / (nd * nd)));
+}
+
 SolverResult NearestSolver::solve(const SequencingProblem& p, const Budget& budget, Rng&) const {
   const std::vector<int> all = possible_first_nodes(p);
   std::vector<int> firsts;
-  const std::size_t want = o_.starts == 0 ? all.size() : std::min(all.size(), static_cast<std::size_t>(o_.starts));
+  const std::size_t limit = o_.starts == 0 ? NearestOptions::auto_starts(p.n) : static_cast<std::size_t>(o_.starts);
+  const std::size_t want = std::min(all.size(), limit);
   for (std::size_t k = 0; k < want; ++k) firsts.push_back(all[k * all.size() / want]);
   return best_of_routes(p, budget, firsts.size(), [&](std::size_t k) { return nearest_neighbour_route(p, firsts[k]); });
 }

@@ -185,7 +185,7 @@ TEST_F(HandEyeIo, OpenCvYamlErrors) {
   EXPECT_EQ(e.where().line, expected_line) << e.what();
   // Malformed YAML.
   e = input_error([&] { pc::read_opencv_pose_pairs(write("bad.yml", "%YAML:1.0\nT1_0: [1, 2\nT2_0: 3\n")); });
-  EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
   EXPECT_GT(e.where().line, 0);
   // No pairs at all.
   e = input_error([&] { pc::read_opencv_pose_pairs(write("empty.yml", "%YAML:1.0\nfoo: 1\n")); });

@@ -91,19 +91,24 @@ TEST(MakeProblem, DetectsSymmetryAndIntegrality) {
 
 TEST(MakeProblem, ValidatesStartAndEnd) {
   InputError e = input_error([] { make_problem(arcs4(), "a", 4); });
-  EXPECT_EQ(e.where().key, "--start");
+  EXPECT_EQ(e.where().key, "start");  // core names no command-line flag; callers pass their location
+  EXPECT_EQ(e.where().file, "input");
   EXPECT_EQ(e.value(), "5");
   EXPECT_EQ(e.allowed(), "1..4");
   e = input_error([] { make_problem(arcs4(), "a", -2); });
-  EXPECT_EQ(e.where().key, "--start");
+  EXPECT_EQ(e.where().key, "start");
   e = input_error([] { make_problem(arcs4(), "a", 0, EndRule::Fixed, 4); });
-  EXPECT_EQ(e.where().key, "--end");
+  EXPECT_EQ(e.where().key, "end");
   EXPECT_EQ(e.value(), "5");
   EXPECT_THAT(e.allowed(), HasSubstr("1..4"));
   e = input_error([] { make_problem(arcs4(), "a", 0, EndRule::Fixed, -1); });
-  EXPECT_EQ(e.where().key, "--end");
-  e = input_error([] { make_problem(arcs4(), "a", 2, EndRule::Fixed, 2); });
-  EXPECT_EQ(e.where().key, "--end");
+  EXPECT_EQ(e.where().key, "end");
+  e = input_error([] {
+    make_problem(arcs4(), "a", 2, EndRule::Fixed, 2, {}, {{"study.yaml", 7, "problem.start"}, {"study.yaml", 8, "problem.end"}});
+  });
+  EXPECT_EQ(e.where().file, "study.yaml");  // the caller's location reaches the message
+  EXPECT_EQ(e.where().line, 8);
+  EXPECT_EQ(e.where().key, "problem.end");
   EXPECT_THAT(e.what(), HasSubstr("visits that node twice"));
   // Valid combinations.
   const SequencingProblem p = make_problem(arcs4(), "a", 1, EndRule::Fixed, 3);

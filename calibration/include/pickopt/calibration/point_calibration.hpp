@@ -36,6 +36,10 @@ inline constexpr double kCoplanarWarnRatio = 0.05;
 /// Throws InputError (naming `pairs.source` and the weak axis) when the camera or base points are collinear
 /// or coincide; appends a warning naming the weak axis when the camera points are nearly collinear or coplanar.
 PointSetCondition check_point_set(const PointPairs& pairs, std::vector<std::string>& warnings);
+/// Appends a warning when the pairs are mirrored: the best orthogonal fit is a reflection (det = -1) that fits
+/// at least 3x better than the best rotation, the signature of a flipped camera axis or a left-handed frame,
+/// which no rigid transform can absorb. Returns true when it warned.
+bool check_handedness(const PointPairs& pairs, std::vector<std::string>& warnings);
 
 /// Outlier handling around any method.
 struct OutlierOptions {

@@ -21,6 +21,11 @@ struct Fruit {
 std::vector<Fruit> read_fruits_csv(const std::string& path);
 std::vector<Fruit> parse_fruits_csv(const std::string& text, const std::string& source);
 
+/// Plausibility of a fruit set in metres (the file's stated unit): a set whose typical distance from the base is
+/// beyond any arm's reach (> 5 m) looks like millimetres; single rows more than 20x as far as the median (and
+/// beyond 5 m) look like millimetres among metres. One warning per finding, naming `source` and the rows.
+std::vector<std::string> fruit_plausibility_warnings(const std::vector<Fruit>& fruits, const std::string& source);
+
 /// CSV text for `fruits` (header id,x,y,z[,mass_g]; numbers written to round-trip exactly).
 std::string format_fruits_csv(const std::vector<Fruit>& fruits, bool with_mass);
 /// Positions and ids of a fruit set, in order (for EuclideanCost and make_problem labels).

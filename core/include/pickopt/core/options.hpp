@@ -55,7 +55,12 @@ class OptionTable {
     Entry e{name, "real", range_text(lo, hi), doc, {}, {}};
     e.set = [field, lo, hi, name, allowed = e.allowed](T& obj, const std::string& text, const InputError::Where& w) {
       // one numeric path (errors.hpp): NaN always refused, inf only where the range is written to include it
-      const double v = parse_real(text, w, -inf, inf, (lo.inclusive && std::isinf(lo.value)) || (hi.inclusive && std::isinf(hi.value)));
+      double v = 0;
+      try {
+        v = parse_real(text, w, -inf, inf, (lo.inclusive && std::isinf(lo.value)) || (hi.inclusive && std::isinf(hi.value)));
+      } catch (const InputError&) {
+        throw InputError(w, text, "option '" + name + "' is not a finite number", allowed);
+      }
       if (!in_range(v, lo, hi)) throw InputError(w, text, "option '" + name + "' out of range", allowed);
       obj.*field = v;
     };

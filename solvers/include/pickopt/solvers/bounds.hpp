@@ -25,7 +25,9 @@ namespace pickopt::solvers {
 /// costs: the better of the assignment bound and the Held–Karp bound of the symmetric 2n-node transform.
 /// Open paths and fixed ends are bounded through the closed-tour form. The budget limits the work (time /
 /// evaluations); stopping early still gives a valid, weaker bound. `method`, when given, receives a
-/// one-line description of the bound that was reported.
+/// one-line description of the bound that was reported. A budget without a time limit gets
+/// kDefaultBoundTime_s, so a bound on thousands of nodes never runs for minutes unasked.
+inline constexpr double kDefaultBoundTime_s = 30;
 double lower_bound(const SequencingProblem& problem, const Budget& budget, std::string* method = nullptr);
 
 // ---------------------------------------------------------------------------------------------------------

@@ -42,6 +42,7 @@ struct BranchAndBoundOptions {
   bool eliminate = true;          ///< reduced-cost elimination / fixing of edges (cannot change the optimum found)
   std::string branching = "best"; ///< child order: "best" (smallest bound first) or "natural"
   std::string asymmetric_bound = "auto";  ///< "assignment", "1-tree" (symmetric transform) or "auto"
+  double default_time_s = 60;     ///< wall-time limit when the budget sets none (0 = search until proven)
   static const OptionTable<BranchAndBoundOptions>& table();
   void validate() const;
 };

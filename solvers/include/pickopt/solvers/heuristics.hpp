@@ -36,7 +36,10 @@ class RandomSolver final : public Solver {
 
 // ---- nearest --------------------------------------------------------------------------------------------
 struct NearestOptions {
-  int starts = 0;  ///< start nodes tried when the start is free (0 = every node); the best route is kept
+  int starts = 0;  ///< start nodes tried when the start is free (0 = automatic, see auto_starts); the best is kept
+  /// Starts for starts = 0: every node while n^3 <= 1e8 (n <= 464), else floor(1e8 / n^2) evenly spread (>= 1),
+  /// so the default stays near a second on any size (each start costs O(n^2)).
+  static std::size_t auto_starts(std::size_t n);
   static const OptionTable<NearestOptions>& table();
   void validate() const {}
 };
