@@ -164,7 +164,7 @@ std::string range_text(long long lo, long long hi) {
 }
 
 std::string range_text(std::uint64_t lo, std::uint64_t hi) {
-  if (hi == std::numeric_limits<std::uint64_t>::max()) return fmt::format(">= {}", lo);
+  if (hi == std::numeric_limits<std::uint64_t>::max()) return fmt::format("[{}, 2^64-1]", lo);
   return fmt::format("[{}, {}]", lo, hi);
 }
 

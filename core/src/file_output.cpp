@@ -35,7 +35,7 @@ std::string system_reason(int err) { return std::strerror(err); }
 }  // namespace
 
 void check_output_path(const std::string& path, const InputError::Where& where) {
-  if (path.empty()) throw InputError(where, "''", "empty output path", "a file path");
+  if (path.empty()) throw InputError(where, "", "empty output path ('')", "a file path");
   if (path.back() == '/') throw InputError(where, path, "output path names a directory", "a file path (not ending in '/')");
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))

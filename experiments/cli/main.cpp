@@ -1,8 +1,11 @@
 // pickopt: the command line of the pickopt framework. Every subcommand fills an Output that is printed
-// only when it succeeds; errors are typed exceptions turned into one clear message and a non-zero exit.
-#include <fmt/core.h>
+// only when it succeeds; errors are typed exceptions turned into one clear line on stderr and a non-zero exit:
+// 2 bad input (including every command-line error CLI11 finds), 3 cannot be carried out, 4 internal error.
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <iostream>
+#include <sstream>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/experiments/cli.hpp"
@@ -11,12 +14,35 @@
 #define PICKOPT_VERSION "unknown"
 #endif
 
-int main(int argc, char** argv) {
-  CLI::App app{"pickopt: optimisation research framework for robotic fruit picking.\n"
-               "Without a subcommand it runs the embedded default experiment and prints its table."};
+namespace {
+
+using pickopt::cli::Output;
+
+// Longest message line: a message never floods the terminal, whatever input it quotes.
+constexpr std::size_t kMaxMessageBytes = 4096;
+
+struct Outcome {
+  int code = 0;
+  std::string kind;     ///< "error", "cannot do this", "internal error"
+  std::string message;  ///< empty on success
+};
+
+// A closed standard stream gets /dev/null on its descriptor, so no file pickopt opens can take fd 0-2 and receive
+// our output or messages; stdout's is read-only, so printing to a closed stdout still fails and is reported.
+void occupy_closed_standard_streams() {
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) == -1) {
+      const int null_fd = ::open("/dev/null", fd == 2 ? O_WRONLY : O_RDONLY);
+      if (null_fd >= 0 && null_fd != fd) {
+        ::dup2(null_fd, fd);
+        ::close(null_fd);
+      }
+    }
+}
+
+void add_commands(CLI::App& app, Output& out) {
   app.set_version_flag("--version", std::string("pickopt ") + PICKOPT_VERSION);
   app.require_subcommand(0, 1);
-  pickopt::cli::Output out;
   pickopt::cli::add_robots_command(app, out);
   pickopt::cli::add_fk_command(app, out);
   pickopt::cli::add_ik_command(app, out);
@@ -28,21 +54,50 @@ int main(int argc, char** argv) {
   pickopt::cli::add_solvers_command(app, out);
   pickopt::cli::add_bench_command(app, out);
   pickopt::cli::add_run_command(app, out);
+}
+
+Outcome run(CLI::App& app, int argc, char** argv, Output& out) {
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) pickopt::cli::run_default(out);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return {};
+  } catch (const CLI::Success& e) {  // --help, --version: printed like any other output
+    std::ostringstream os;
+    app.exit(e, os, os);
+    out.text = os.str();
+    return {};
+  } catch (const CLI::ParseError& e) {  // every other CLI11 error is bad input, reported like ours
+    return {2, "error", pickopt::cli::parse_error_as_input_error(app, e).what()};
   } catch (const pickopt::InputError& e) {
-    std::cerr << "pickopt: error: " << e.what() << "\n";
-    return 2;
+    return {2, "error", e.what()};
   } catch (const pickopt::InfeasibleError& e) {
-    std::cerr << "pickopt: cannot do this: " << e.what() << "\n";
-    return 3;
+    return {3, "cannot do this", e.what()};
   } catch (const std::exception& e) {
-    std::cerr << "pickopt: internal error: " << e.what() << "\n";
-    return 4;
+    return {4, "internal error", e.what()};
   }
-  std::cout << out.text;
+}
+
+void print_message(const std::string& kind, const std::string& message) {
+  std::cerr << "pickopt: " << kind << ": " << pickopt::printable(message, kMaxMessageBytes) << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  occupy_closed_standard_streams();
+  Output out;
+  CLI::App app{"pickopt: optimisation research framework for robotic fruit picking.\n"
+               "Without a subcommand it runs the embedded default experiment and prints its table."};
+  add_commands(app, out);
+  const Outcome outcome = run(app, argc, argv, out);
+  for (const auto& w : out.warnings) print_message("warning", w);
+  if (outcome.code != 0) {
+    print_message(outcome.kind, outcome.message);
+    return outcome.code;
+  }
+  if (const std::string reason = pickopt::cli::write_standard_output(out.text); !reason.empty()) {
+    print_message("error", "cannot write to standard output: " + reason);
+    return 3;
+  }
   return 0;
 }

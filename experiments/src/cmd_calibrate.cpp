@@ -1,6 +1,7 @@
 // pickopt calibrate | transform: point-pair eye-to-hand calibration (Zhang et al. 2024 §3.3) and applying it.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pickopt/calibration/camera.hpp"
@@ -8,6 +9,7 @@
 #include "pickopt/calibration/point_pairs.hpp"
 #include "pickopt/calibration/transform_file.hpp"
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/file_output.hpp"
 #include "pickopt/experiments/cli.hpp"
 
 namespace pickopt::cli {
@@ -127,7 +129,6 @@ void calibration_table(Output& out, const PointCalibration& r, const PointPairs&
     table.row({std::to_string(i + 1), i < pairs.lines.size() ? std::to_string(pairs.lines[i]) : "-", mm(r.residuals_m[i]),
                mm(r.loo_errors_m[i]), r.inliers[i] ? "yes" : "NO"});
   out.text += table.str();
-  for (const auto& w : r.warnings) out.line("warning: " + w);
 }
 
 void methods_listing(Output& out, Format format) {
@@ -164,18 +165,17 @@ void add_calibrate_command(CLI::App& app, Output& out) {
   sub->add_option("--pairs", pairs_file, "CSV of point pairs: header cx,cy,cz,bx,by,bz, or six columns in that order");
   sub->add_option("--method", method, "affine-ls, rigid-svd, ceres, ipopt, nlopt (see --list-methods)")->capture_default_str();
   sub->add_option("--loss", loss, "ceres robust loss NAME[:SCALE_M]: none, huber, cauchy, soft-l1 (e.g. huber:0.01)");
-  sub->add_option("--ransac", outliers.ransac_threshold_m, "RANSAC inlier threshold in metres (minimal 3-point samples, refit)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--ransac-iterations", outliers.ransac_max_iterations, "RANSAC sample limit (adaptive stop before)")
-      ->capture_default_str()->check(CLI::Range(1, 10000000));
-  sub->add_option("--trim", outliers.trim_k, "iterative trimming: drop pairs above median + K * 1.4826 * MAD")
-      ->check(CLI::PositiveNumber);
+  add_positive_real_option(sub, "--ransac", outliers.ransac_threshold_m,
+                           "RANSAC inlier threshold in metres (minimal 3-point samples, refit)");
+  add_integer_option(sub, "--ransac-iterations", outliers.ransac_max_iterations, 1, 10'000'000,
+                     "RANSAC sample limit (adaptive stop before)");
+  add_positive_real_option(sub, "--trim", outliers.trim_k, "iterative trimming: drop pairs above median + K * 1.4826 * MAD");
   sub->add_option("--units", units, "unit of all six CSV columns: m or mm")->capture_default_str();
   sub->add_option("--set", sets, "method option key=value (repeatable; see --list-methods)");
-  sub->add_option("--seed", outliers.seed, "RANSAC seed")->capture_default_str();
+  add_seed_option(sub, "--seed", outliers.seed, "RANSAC seed");
   sub->add_option("--parent-frame", parent, "parent (robot base) frame name for --format yaml / --out")->capture_default_str();
   sub->add_option("--child-frame", child, "child (camera) frame name for --format yaml / --out")->capture_default_str();
-  sub->add_option("--out", out_file, "write the calibration file (ROS-style YAML) atomically");
+  add_output_option(sub, "--out", out_file, "write the calibration file (ROS-style YAML) atomically");
   sub->add_flag("--no-loo", no_loo, "skip the leave-one-out refits");
   sub->add_flag("--list-methods", list, "list the methods and their options, then exit");
   add_format_option(sub, format, true);
@@ -195,9 +195,12 @@ void add_calibrate_command(CLI::App& app, Output& out) {
     req.leave_one_out = !no_loo;
     make_point_method(req.method, req.settings);  // unknown method/options fail before the file is read
     const PointPairs pairs = read_point_pairs(pairs_file, unit);
+    for (const auto& w : pairs.warnings) out.warn(w);  // now: they explain a calibration that then fails
     const PointCalibration r = calibrate_points(pairs, req);
+    for (const auto& w : r.warnings)  // the result repeats the reader's warnings
+      if (std::find(pairs.warnings.begin(), pairs.warnings.end(), w) == pairs.warnings.end()) out.warn(w);
     const std::string yaml = static_transform_yaml(to_static_transform(r, parent, child, pairs_file));
-    if (!out_file.empty()) write_file_atomically(out_file, yaml);
+    if (!out_file.empty()) write_file_atomically(out_file, yaml, option_where("--out"));
     if (format == Format::Json) out.json(calibration_json(r, pairs));
     else if (format == Format::Yaml) out.text += yaml;
     else calibration_table(out, r, pairs);
@@ -215,7 +218,7 @@ void add_transform_command(CLI::App& app, Output& out) {
   sub->add_option("--intrinsics", intrinsics_file, "camera intrinsics YAML (needed for u,v,depth rows)");
   sub->add_option("--units", units, "unit of cx,cy,cz and depth: m or mm (output is always metres)")->capture_default_str();
   sub->add_flag("--pixel-depth", pixel_depth, "read a headerless 3-column file as u,v,depth");
-  sub->add_option("--out", out_file, "write the output (CSV, or JSON with --format json) atomically to a file");
+  add_output_option(sub, "--out", out_file, "write the output (CSV, or JSON with --format json) atomically to a file");
   add_format_option(sub, format);
   sub->callback([&out] {
     const LengthUnit unit = parse_length_unit(units);
@@ -262,7 +265,7 @@ void add_transform_command(CLI::App& app, Output& out) {
         text += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", camera(0, i), camera(1, i), camera(2, i),
                             base(0, i), base(1, i), base(2, i));
     }
-    if (!out_file.empty()) write_file_atomically(out_file, text);
+    if (!out_file.empty()) write_file_atomically(out_file, text, option_where("--out"));
     else out.text += text;
   });
 }

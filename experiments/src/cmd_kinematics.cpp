@@ -121,15 +121,13 @@ void add_workspace_command(CLI::App& app, Output& out) {
   static WorkspaceOptions opt;
   static Format format = Format::Table;
   sub->add_option("--robot", robot_name, "shipped robot name or robot YAML file")->capture_default_str();
-  sub->add_option("--height", heights, "plane height(s) above the base mounting plane, m (repeatable); "
-                                       "default: Zhang Fig. 11 heights")->delimiter(',');
-  sub->add_option("--samples", opt.samples, "Monte Carlo joint samples")->capture_default_str()->check(CLI::Range(1000ul, 100000000ul));
-  sub->add_option("--seed", opt.seed, "random seed")->capture_default_str();
+  add_real_list_option(sub, "--height", heights, "plane height(s) above the base mounting plane, m (repeatable, comma-separated); "
+                                                 "default: Zhang Fig. 11 heights");
+  add_integer_option(sub, "--samples", opt.samples, std::size_t{1000}, std::size_t{100'000'000}, "Monte Carlo joint samples");
+  add_seed_option(sub, "--seed", opt.seed, "random seed");
   add_format_option(sub, format);
   sub->callback([&out] {
     const RobotModel robot = load_robot(robot_name);
-    for (double h : heights)
-      if (!std::isfinite(h)) throw InputError({"command line", 0, "--height"}, std::to_string(h), "not finite", "a height in metres");
     std::vector<double> hs = heights;
     if (hs.empty()) hs = {0.40, 0.55, 0.60, 0.71, 0.80, 0.92};  // Zhang et al. 2024, Fig. 11 (a)-(f)
     const WorkspaceSummary s = summarize_workspace(robot, opt, hs);

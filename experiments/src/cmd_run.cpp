@@ -1,6 +1,7 @@
 // pickopt run [DESCRIPTOR]  (and the no-argument default)
 #include <fmt/format.h>
 
+#include "pickopt/core/file_output.hpp"
 #include "pickopt/experiments/cli.hpp"
 #include "pickopt/experiments/descriptor.hpp"
 
@@ -12,16 +13,18 @@ void add_run_command(CLI::App& app, Output& out) {
   static std::string rows_out;
   static Format format = Format::Table;
   sub->add_option("descriptor", file, "experiment descriptor file (default: the embedded default experiment)");
-  sub->add_option("--rows", rows_out, "also write one JSON row per run to this file (JSON Lines)");
+  add_output_option(sub, "--rows", rows_out, "also write one JSON row per run to this file (JSON Lines)");
   add_format_option(sub, format);
   sub->callback([&out] {
     const auto d = file.empty() ? experiments::default_descriptor() : experiments::load_descriptor(file);
+    // TODO(issue 8): print the descriptor's reader warnings (out.warn) once run_experiment reports them
+    // (ExperimentReport has no warnings field yet; build_problem(spec, &warnings) is not reachable from here).
     const auto report = experiments::run_experiment(d);
     const auto rows = experiments::report_rows(report);
     if (!rows_out.empty()) {
       std::string lines;
       for (const auto& r : rows) lines += r.dump() + "\n";
-      write_file_atomically(rows_out, lines);
+      write_file_atomically(rows_out, lines, option_where("--rows"));
     }
     if (format == Format::Json) out.json({{"experiment", d.name}, {"instance", report.instance}, {"n", report.n}, {"rows", rows}});
     else out.text += experiments::report_table(report);

@@ -2,8 +2,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/file_output.hpp"
 #include "pickopt/core/tsplib.hpp"
 #include "pickopt/experiments/cli.hpp"
 #include "pickopt/experiments/problem_source.hpp"
@@ -27,23 +29,28 @@ void add_solve_command(CLI::App& app, Output& out) {
   sub->add_option("--metric", spec.metric, "fruit distances: 2d (Zhang ignores z) or 3d")->capture_default_str();
   sub->add_option("--solver", run.solver, "solver name (see `pickopt solvers`)")->capture_default_str();
   sub->add_option("--set", sets, "solver option key=value (repeatable)");
-  sub->add_option("--seed", run.seed, "master seed; run r uses seed + r")->capture_default_str();
-  sub->add_option("--runs", run.runs, "independent runs")->capture_default_str()->check(CLI::PositiveNumber);
+  add_seed_option(sub, "--seed", run.seed, "master seed; run r uses seed + r");
+  add_integer_option(sub, "--runs", run.runs, std::size_t{1}, experiments::kMaxRuns, "independent runs");
   sub->add_option("--start", spec.start, "node id that must be visited first (TSPLIB id or fruit id)");
   sub->add_option("--end", spec.end, "closed (return to the first node), free, or a node id to end at")->capture_default_str();
   sub->add_flag("--bound", run.bound, "also compute a certified lower bound (1-tree / assignment) and the gap");
-  sub->add_option("--max-evaluations", run.budget.max_evaluations, "budget: cost evaluations per run (0 = none)");
-  sub->add_option("--max-time", run.budget.max_time_s, "budget: wall seconds per run (0 = none)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--target", run.budget.target_cost, "budget: stop a run once its cost is at most this");
-  sub->add_option("--tour-out", tour_out, "write the best route as a TSPLIB .tour file");
+  add_integer_option(sub, "--max-evaluations", run.budget.max_evaluations, std::uint64_t{0},
+                     std::numeric_limits<std::uint64_t>::max(), "budget: cost evaluations per run (0 = none)");
+  add_real_option(sub, "--max-time", run.budget.max_time_s, 0, std::numeric_limits<double>::max(),
+                  "budget: wall seconds per run (0 = none)");
+  add_real_option(sub, "--target", run.budget.target_cost, -std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max(), "budget: stop a run once its cost is at most this");
+  add_output_option(sub, "--tour-out", tour_out, "write the best route as a TSPLIB .tour file");
   add_format_option(sub, format);
   sub->callback([&out] {
     run.settings.clear();
     for (const auto& s : sets) run.settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
-    const SequencingProblem problem = experiments::build_problem(spec);
+    solvers::SolverRegistry::builtin().create(run.solver, run.settings);  // bad names and options fail before any file is read
+    const SequencingProblem problem = experiments::build_problem(spec, &out.warnings);
     const experiments::SolveSummary summary = experiments::solve_runs(problem, run);
     if (!tour_out.empty())
-      write_file_atomically(tour_out, format_tsplib_tour(problem.name, summary.best().result.order, summary.best_cost));
+      write_file_atomically(tour_out, format_tsplib_tour(problem.name, summary.best().result.order, summary.best_cost),
+                            option_where("--tour-out"));
     if (format == Format::Json) {
       out.json(experiments::solve_json(problem, summary));
       return;

@@ -154,16 +154,20 @@ ExperimentReport run_experiment(const ExperimentDescriptor& d) {
 
 std::string report_table(const ExperimentReport& r) {
   const bool ref = std::isfinite(r.reference_cost);
-  // Zhang et al. 2024 Tables 2-4 also report the "cooling iteration times" of SA: shown when any run has it.
+  // Zhang et al. 2024 Tables 2-4 report SA's "cooling iteration times"; we show what we measure under our own
+  // names: the temperature steps executed and the step at which the best was found (not the paper's column).
   bool cooling = false;
   for (const auto& s : r.summaries)
-    for (const auto& run : s.runs) cooling = cooling || run.result.metrics.count("cooling_iteration");
+    for (const auto& run : s.runs) cooling = cooling || run.result.metrics.count("best_step");
   auto gap_text = [&](double cost) {
     const double g = 100.0 * (cost - r.reference_cost) / r.reference_cost;
     return fmt::format("{:.2f}", std::abs(g) < 5e-3 ? 0.0 : g);
   };
   std::vector<std::string> header{"method", "solver", "runs", "min", "mean", "std", "mean time (ms)"};
-  if (cooling) header.push_back("cooling iter. (mean)");
+  if (cooling) {
+    header.push_back("T steps (mean)");
+    header.push_back("best at step (mean)");
+  }
   if (ref) {
     header.push_back("gap min (%)");
     header.push_back("gap mean (%)");
@@ -175,16 +179,17 @@ std::string report_table(const ExperimentReport& r) {
     std::vector<std::string> row{r.descriptor.entries[i].label, s.solver, std::to_string(s.runs.size()), fmt::format("{:.4f}", s.best_cost),
                                  fmt::format("{:.4f}", s.mean_cost), fmt::format("{:.4f}", s.std_cost),
                                  fmt::format("{:.3f}", 1e3 * s.mean_runtime_s)};
-    if (cooling) {
-      double sum = 0;
-      std::size_t k = 0;
-      for (const auto& run : s.runs)
-        if (auto it = run.result.metrics.find("cooling_iteration"); it != run.result.metrics.end()) {
-          sum += it->second;
-          ++k;
-        }
-      row.push_back(k ? fmt::format("{:.1f}", sum / static_cast<double>(k)) : "");
-    }
+    if (cooling)
+      for (const char* metric : {"temperature_steps", "best_step"}) {
+        double sum = 0;
+        std::size_t k = 0;
+        for (const auto& run : s.runs)
+          if (auto it = run.result.metrics.find(metric); it != run.result.metrics.end()) {
+            sum += it->second;
+            ++k;
+          }
+        row.push_back(k ? fmt::format("{:.1f}", sum / static_cast<double>(k)) : "");
+      }
     if (ref) {
       row.push_back(gap_text(s.best_cost));
       row.push_back(gap_text(s.mean_cost));

@@ -25,6 +25,9 @@ const OptionTable<SaOptions>& SaOptions::table() {
               "relative weight of insertion moves (Zhang 4.2 (2) names the moves, not the mix: equal weights)")
         .real("p_exchange", &SaOptions::p_exchange, T::closed(0), T::open(T::inf), "relative weight of exchange moves")
         .real("p_reversal", &SaOptions::p_reversal, T::closed(0), T::open(T::inf), "relative weight of reversal moves")
+        .integer("stagnation", &SaOptions::stagnation, 0, 1000000000,
+                 "stop after this many consecutive temperatures without a better best (0 = off: only T < Tf stops, "
+                 "as Zhang 4.2 states; the paper's 10-178 cooling iterations imply an unprinted rule like this)")
         .choice("polish", &SaOptions::polish, polish_choices(),
                 "local search applied to the best route at the end (none = Zhang's SA alone)");
     return tab;
@@ -177,6 +180,7 @@ struct AnnealOutcome {
   long steps = 0, best_step = 0;
   std::uint64_t accepted = 0;
   double tracking_error = 0;
+  bool stagnated = false;
 };
 
 template <bool Closed, bool Asym>
@@ -207,6 +211,10 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
 
   bool stopped = false;
   for (double T = o.Ts; can_move && !stopped && T >= o.Tf; T *= o.alpha) {  // Zhang step (5): T <- alpha T
+    if (o.stagnation > 0 && out.steps - out.best_step >= o.stagnation) {
+      out.stagnated = true;  // K temperatures in a row without a better best
+      break;
+    }
     ++out.steps;
     const double inv_T = 1.0 / T;
     if (!limited) progress.count(static_cast<std::uint64_t>(o.M));
@@ -267,8 +275,9 @@ SolverResult SaSolver::solve(const SequencingProblem& p, const Budget& budget, R
   best_cost = polish_route(p, best, best_cost, o_.polish, progress, rng);
   normalise_route(p, best);
   SolverResult res = progress.finish(std::move(best), best_cost);
-  res.metrics["cooling_iteration"] = static_cast<double>(a.best_step);
+  res.metrics["best_step"] = static_cast<double>(a.best_step);
   res.metrics["temperature_steps"] = static_cast<double>(a.steps);
+  res.metrics["stagnated"] = a.stagnated ? 1.0 : 0.0;
   res.metrics["accepted_moves"] = static_cast<double>(a.accepted);
   res.metrics["sa_cost"] = sa_cost;
   res.metrics["tracking_error"] = a.tracking_error;

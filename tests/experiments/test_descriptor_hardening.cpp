@@ -53,7 +53,9 @@ TEST(DescriptorHardening, EveryBadValueIsAClearErrorAtItsLine) {
       ADD_FAILURE() << "accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.where().file, "study.yaml") << e.what();
-      if (c.line) EXPECT_EQ(e.where().line, c.line) << e.what();
+      if (c.line) {
+        EXPECT_EQ(e.where().line, c.line) << e.what();
+      }
       EXPECT_EQ(e.where().key, c.key) << e.what();
       EXPECT_THAT(e.what(), HasSubstr(c.problem));
       EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("command line")));

@@ -123,14 +123,30 @@ TEST(Sa, MoveDeltasAreExactForEveryMoveAndRule) {
         }
 }
 
+TEST(Sa, StagnationStopsAfterKTemperaturesWithoutABetterBest) {
+  const SequencingProblem p = random_problem(20, true, {-1, EndRule::Closed, -1, "closed"}, 3);
+  for (int k : {1, 5, 40}) {
+    SCOPED_TRACE(k);
+    const SolverResult r = run_builtin("sa", p, 9, settings_of({"stagnation=" + std::to_string(k)}));
+    const double steps = r.metrics.at("temperature_steps"), best = r.metrics.at("best_step");
+    EXPECT_EQ(r.metrics.at("stagnated"), 1.0);
+    EXPECT_EQ(steps - best, k);  // stopped exactly K temperatures after the last improvement
+    EXPECT_LT(steps, 1186.0);
+    EXPECT_EQ(r.evaluations, static_cast<std::uint64_t>(steps) * 150u + 1u);
+  }
+  // off by default: the pure Tf rule
+  EXPECT_EQ(run_builtin("sa", p, 9).metrics.at("temperature_steps"), 1186.0);
+}
+
 TEST(Sa, ReportsTheCoolingSchedule) {
   const SequencingProblem p = random_problem(10, true, {-1, EndRule::Closed, -1, "closed"}, 1);
   const SolverResult r = run_builtin("sa", p, 4);
   // T_k = 3000 * 0.99^(k-1) >= 0.02 for k = 1..1186 (ln(0.02/3000)/ln(0.99) = 1185.9)
   EXPECT_EQ(r.metrics.at("temperature_steps"), 1186.0);
   EXPECT_EQ(r.evaluations, 1186u * 150u + 1u);  // the initial route, then M moves per temperature
-  EXPECT_GE(r.metrics.at("cooling_iteration"), 1.0);
-  EXPECT_LE(r.metrics.at("cooling_iteration"), 1186.0);
+  EXPECT_GE(r.metrics.at("best_step"), 1.0);
+  EXPECT_LE(r.metrics.at("best_step"), 1186.0);
+  EXPECT_EQ(r.metrics.at("stagnated"), 0.0);
   EXPECT_EQ(r.termination, Termination::Completed);
   Budget budget;
   budget.max_evaluations = 1000;

@@ -109,8 +109,8 @@ struct CommandResult {
 };
 
 /// Run the built pickopt executable (env PICKOPT_EXE, else the path CMake compiled in) with shell-quoted
-/// arguments.
-inline CommandResult run_pickopt(const std::vector<std::string>& args) {
+/// arguments, through /bin/sh -c; `redirect` is appended to the command line as it is (e.g. ">/dev/full", ">&-").
+inline CommandResult run_pickopt(const std::vector<std::string>& args, const std::string& redirect = "") {
   const char* exe = std::getenv("PICKOPT_EXE");
 #ifdef PICKOPT_EXE_PATH
   if (!exe) exe = PICKOPT_EXE_PATH;
@@ -130,6 +130,7 @@ inline CommandResult run_pickopt(const std::vector<std::string>& args) {
     cmd += " '" + q + "'";
   }
   cmd += " 2>'" + tmp.string() + "'";
+  if (!redirect.empty()) cmd += " " + redirect;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
@@ -143,6 +144,20 @@ inline CommandResult run_pickopt(const std::vector<std::string>& args) {
   }
   std::filesystem::remove(tmp);
   return r;
+}
+
+/// `err` is exactly one line `pickopt: error: ...` (after any `pickopt: warning: ...` lines), with no raw control
+/// character in it.
+inline ::testing::AssertionResult is_one_error_line(const std::string& err) {
+  std::vector<std::string> lines;
+  std::stringstream ss(err);
+  for (std::string l; std::getline(ss, l);)
+    if (l.rfind("pickopt: warning: ", 0) != 0) lines.push_back(l);
+  if (err.empty() || err.back() != '\n' || lines.size() != 1 || lines[0].rfind("pickopt: error: ", 0) != 0)
+    return ::testing::AssertionFailure() << "not one 'pickopt: error:' line: " << err;
+  for (char c : lines[0])
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) return ::testing::AssertionFailure() << "raw control byte in: " << err;
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace pickopt::test

@@ -67,6 +67,7 @@ struct SaOptions {
   double p_insertion = 1.0;   ///< relative weight of the insertion move (Zhang 4.2 step (2))
   double p_exchange = 1.0;    ///< relative weight of the exchange move
   double p_reversal = 1.0;    ///< relative weight of the reversal move
+  int stagnation = 0;         ///< stop after this many temperatures without a better best (0 = off, pure Tf rule)
   std::string polish = "none";  ///< local search applied to the best route at the end
   static const OptionTable<SaOptions>& table();
   void validate() const;  ///< Ts > Tf, some move weight > 0
@@ -75,8 +76,8 @@ struct SaOptions {
 /// Zhang et al.'s simulated annealing: random initial route; per temperature M perturbations by insertion,
 /// exchange or reversal, each accepted by the Metropolis rule exp(-delta/T); T <- alpha T until T < Tf.
 /// Moves are scored by their O(1) cost change (O(segment) for a reversal on asymmetric costs).
-/// Metrics: "cooling_iteration" (temperature step, from 1, at which the best was found; 0 when the initial
-/// route stayed best), "temperature_steps",
+/// Metrics: "best_step" (temperature step, from 1, at which the best was found; 0 when the initial
+/// route stayed best), "temperature_steps" (steps executed), "stagnated" (1 when the stagnation rule stopped it),
 /// "accepted_moves", "sa_cost" (best before polish), "tracking_error" (|tracked - recomputed| cost of the
 /// final current route, a self-check of the deltas).
 class SaSolver final : public Solver {

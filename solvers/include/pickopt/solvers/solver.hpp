@@ -51,7 +51,7 @@ struct SolverResult {
   double lower_bound = -std::numeric_limits<double>::infinity();  ///< certified bound; -inf when none
   bool proven_optimal = false;
   std::vector<TracePoint> trace;           ///< every improvement of the best cost
-  std::map<std::string, double> metrics;   ///< solver-specific columns, e.g. "cooling_iteration"
+  std::map<std::string, double> metrics;   ///< solver-specific columns, e.g. "best_step"
 };
 
 struct Capabilities {
