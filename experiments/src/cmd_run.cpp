@@ -17,9 +17,8 @@ void add_run_command(CLI::App& app, Output& out) {
   add_format_option(sub, format);
   sub->callback([&out] {
     const auto d = file.empty() ? experiments::default_descriptor() : experiments::load_descriptor(file);
-    // TODO(issue 8): print the descriptor's reader warnings (out.warn) once run_experiment reports them
-    // (ExperimentReport has no warnings field yet; build_problem(spec, &warnings) is not reachable from here).
     const auto report = experiments::run_experiment(d);
+    for (const auto& w : report.warnings) out.warn(w);
     const auto rows = experiments::report_rows(report);
     if (!rows_out.empty()) {
       std::string lines;

@@ -141,7 +141,7 @@ ExperimentDescriptor default_descriptor() {
 ExperimentReport run_experiment(const ExperimentDescriptor& d) {
   ExperimentReport r;
   r.descriptor = d;
-  const SequencingProblem problem = build_problem(d.problem);
+  const SequencingProblem problem = build_problem(d.problem, &r.warnings);
   r.instance = problem.name;
   r.n = problem.n;
   r.reference_cost = std::nan("");

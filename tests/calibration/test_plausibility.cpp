@@ -2,6 +2,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "pickopt/calibration/handeye_io.hpp"
+#include "pickopt/calibration/point_pairs.hpp"
+#include "pickopt/core/errors.hpp"
+#include "pickopt_test.hpp"
 #include "point_pair_fixtures.hpp"
 
 namespace pickopt::calibration {
@@ -35,6 +43,53 @@ TEST(PointPairPlausibility, GoodAndNoisyPairsAreNotWarned) {
     EXPECT_FALSE(check_handedness(s.pairs, w));
     EXPECT_FALSE(has_mirror_warning(calibrate_points(s.pairs, test::request("rigid-svd")).warnings));
   }
+}
+
+class HostileCalibrationFiles : public test::TempDirTest {
+ protected:
+  HostileCalibrationFiles() : TempDirTest("pickopt_hostile") {}
+};
+
+TEST_F(HostileCalibrationFiles, DeepJsonAndYamlAreInputErrorsNotCrashes) {
+  // 53 000 levels in a 106 KB pose file crashed (SIGSEGV) in the JSON library while the message was built
+  const std::string deep_json = write("deep.json", std::string(53'000, '[') + std::string(53'000, ']'));
+  try {
+    read_moveit_pose_samples(deep_json);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nested too deeply"));
+  }
+  const std::string deep_yaml = write("deep.yml", "%YAML:1.0\nT1_0: " + std::string(20'000, '[') + "\n");
+  EXPECT_THROW(read_opencv_pose_pairs(deep_yaml), InputError);
+  const std::string wide = write("wide.json", "[[[[1,2,3,4],[1,2,3,4],[1,2,3,4],[0,0,0,1]], " + std::string(5000, '"') + "]]");
+  EXPECT_THROW(read_moveit_pose_samples(wide), InputError);
+  // a sample that is not a pair is described, never dumped (a deep value would recurse)
+  const std::string odd = write("odd.json", "[[1, 2, 3]]");
+  try {
+    read_moveit_pose_samples(odd);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("an array of 3"));
+  }
+  // a directory is named as one, like every other reader
+  EXPECT_THAT([&] {
+    try {
+      read_pose_pairs(dir_.string());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }(), HasSubstr("is a directory"));
+}
+
+TEST_F(HostileCalibrationFiles, PairCsvWithByteOrderMarkReads) {
+  const SyntheticPairs s = test::synthetic(3, 0.0);
+  std::string csv = "\xEF\xBB\xBF" "cx,cy,cz,bx,by,bz\n";
+  for (Eigen::Index i = 0; i < s.pairs.camera.cols(); ++i)
+    csv += fmt::format("{},{},{},{},{},{}\n", s.pairs.camera(0, i), s.pairs.camera(1, i), s.pairs.camera(2, i),
+                       s.pairs.base(0, i), s.pairs.base(1, i), s.pairs.base(2, i));
+  const PointPairs p = read_point_pairs(write("bom.csv", csv), LengthUnit::Metre);
+  EXPECT_EQ(p.size(), s.pairs.size());
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ struct ExperimentReport {
   std::size_t n = 0;
   std::vector<SolveSummary> summaries;  ///< one per entry
   double reference_cost = 0;            ///< NaN when no reference
+  std::vector<std::string> warnings;    ///< plausibility warnings of the problem's readers
 };
 
 ExperimentReport run_experiment(const ExperimentDescriptor& d);
