@@ -187,8 +187,7 @@ template <bool Closed, bool Asym>
 AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budget& budget, Progress& progress,
                      Rng& rng) {
   // Without any budget limit the per-move budget check is skipped and evaluations are counted per temperature.
-  const bool limited = budget.max_evaluations > 0 || budget.max_time_s > 0 ||
-                       budget.target_cost > -std::numeric_limits<double>::infinity();
+  const bool limited = budget.limited();
   const RouteFrame f = route_frame(p);
   AnnealOutcome out;
   out.best = random_route(p, rng);  // Zhang 4.2 step (1): a random initial solution

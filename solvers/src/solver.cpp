@@ -14,6 +14,7 @@ std::string to_string(Termination t) {
     case Termination::TargetReached: return "target_reached";
     case Termination::ProvenOptimal: return "proven_optimal";
     case Termination::Failed: return "failed";
+    case Termination::Cancelled: return "cancelled";
   }
   return "unknown";
 }
@@ -32,9 +33,14 @@ bool Progress::should_stop() {
   } else if (best_ <= budget_.target_cost) {
     termination_ = Termination::TargetReached;
     stopped_ = true;
-  } else if (budget_.max_time_s > 0 && (++checks_ & 255u) == 0 && elapsed_s() >= budget_.max_time_s) {
-    termination_ = Termination::MaxTime;  // the clock is read every 256 checks to keep the check cheap
-    stopped_ = true;
+  } else if ((++checks_ & 255u) == 0) {  // the clock and the cancel flag are read every 256 checks
+    if (budget_.cancel && budget_.cancel->load(std::memory_order_relaxed)) {
+      termination_ = Termination::Cancelled;
+      stopped_ = true;
+    } else if (budget_.max_time_s > 0 && elapsed_s() >= budget_.max_time_s) {
+      termination_ = Termination::MaxTime;
+      stopped_ = true;
+    }
   }
   return stopped_;
 }
@@ -89,13 +95,14 @@ std::vector<SolverInfo> SolverRegistry::list() const {
 }
 
 SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
-                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed) {
+                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed,
+                        std::uint64_t stream) {
   const SolverInfo& info = registry.info(name);
   if (!info.capabilities.asymmetric && !problem.symmetric)
     throw InputError({problem.name, 0, "--solver"}, name, "this solver accepts only symmetric costs and the problem is asymmetric",
                      "a solver that accepts asymmetric costs: see `pickopt solvers`");
   const auto solver = registry.create(name, settings);  // option errors surface before any run
-  Rng rng(seed, 0);
+  Rng rng(seed, stream);
   SolverResult r;
   try {
     r = solver->solve(problem, budget, rng);

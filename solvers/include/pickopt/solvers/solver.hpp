@@ -3,6 +3,7 @@
 //   SolverResult solve(const SequencingProblem&, const Budget&, Rng&) const,
 // an options struct declared once with pickopt::OptionTable, and a registration line in builtin.cpp.
 // Solvers never print: they report through the result (and its convergence trace).
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <cstdint>
@@ -23,6 +24,11 @@ struct Budget {
   std::uint64_t max_evaluations = 0;  ///< cost evaluations (a move's O(1) delta counts as one)
   double max_time_s = 0;              ///< wall time
   double target_cost = -std::numeric_limits<double>::infinity();  ///< stop once cost <= target
+  /// Set by the caller (e.g. on Ctrl-C) to stop a run early; read every 256 budget checks. Not owned.
+  const std::atomic<bool>* cancel = nullptr;
+  bool limited() const {
+    return max_evaluations > 0 || max_time_s > 0 || target_cost > -std::numeric_limits<double>::infinity() || cancel;
+  }
 };
 
 enum class Termination {
@@ -31,6 +37,7 @@ enum class Termination {
   MaxTime,
   TargetReached,
   ProvenOptimal,   ///< exact solver finished with a proof
+  Cancelled,       ///< the caller's cancel flag stopped the run (the result is the best so far)
   Failed,          ///< an error inside the run (recorded, the sweep goes on)
 };
 std::string to_string(Termination t);
@@ -139,7 +146,10 @@ class SolverRegistry {
 /// Run one solver on one problem with a per-run seed: checks capabilities (an asymmetric problem given to a
 /// symmetric-only solver is an InputError), validates the returned route, re-scores it with the cost model
 /// when that is not pairwise-exact, and turns exceptions thrown inside the run into a Failed result.
+/// The run's random stream is Rng(seed, stream): a sweep passes (master seed, a hash of the run id), i.e.
+/// Rng::for_run, so runs never share streams.
 SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
-                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed);
+                        const SequencingProblem& problem, const Budget& budget, std::uint64_t seed,
+                        std::uint64_t stream = 0);
 
 }  // namespace pickopt::solvers
