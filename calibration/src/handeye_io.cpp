@@ -278,6 +278,9 @@ std::vector<PosePair> read_moveit_pose_samples(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {  // e.g. a number beyond double ("1e400")
+    throw InputError({path, 0, ""}, "", std::string("malformed JSON: ") + e.what(),
+                     "MoveIt pose_samples.json with finite numbers");
   } catch (const nlohmann::json::parse_error& e) {
     const auto upto = std::min(text.size(), static_cast<std::size_t>(e.byte));
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));

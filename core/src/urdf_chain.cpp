@@ -98,12 +98,16 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
 
   // Walk from the tip up to the base, collecting the joints (tip first).
   std::vector<urdf::JointConstSharedPtr> joints;
+  const std::string root_name = model->getRoot() ? model->getRoot()->name : std::string("none");
   for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
     const urdf::JointConstSharedPtr j = link->parent_joint;
     const urdf::LinkConstSharedPtr parent = j ? model->getLink(j->parent_link_name) : nullptr;
     if (!j || !parent)
       throw InputError({path, 0, "tip_link"}, tip_link, "link '" + tip_link + "' is not a descendant of '" + base_link + "'",
-                       "a tip link below the base link in the URDF tree (root: '" + model->getRoot()->name + "')");
+                       "a tip link below the base link in the URDF tree (root: '" + root_name + "')");
+    if (joints.size() > model->links_.size())  // a parent chain longer than the link count goes round a loop
+      throw InputError({path, 0, "tip_link"}, tip_link, "the chain above '" + tip_link + "' is a kinematic loop (joint '" + j->name + "' repeats)",
+                       "a URDF tree (every link has one parent, no cycles)");
     joints.push_back(j);
     link = parent;
   }

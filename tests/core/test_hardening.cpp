@@ -12,6 +12,7 @@
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/fruits.hpp"
 #include "pickopt/core/options.hpp"
+#include "pickopt/core/robot_io.hpp"
 #include "pickopt/core/sequencing.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/core/tsplib.hpp"
@@ -255,6 +256,23 @@ TEST(SizeRefusals, CountsAreCheckedBeforeAllocating) {
   EXPECT_THROW(check_problem_size(max_problem_nodes() + 1, kAt), InputError);
   EXPECT_NO_THROW(check_problem_size(1000, kAt));
   EXPECT_THROW(generate_fruits_disc(100'000'000'000ull, 0.8, 0.6, 1), InputError);
+}
+
+TEST_F(FileIo, AUrdfWithAKinematicLoopIsRefusedNotAHang) {
+  // found by the URDF fuzzer: the walk from the tip to the base went round the loop forever
+  const std::string urdf = write("cycle.urdf", R"(<robot name="cycle">
+  <link name="base_link"/><link name="tool0"/><link name="x"/>
+  <joint name="a" type="revolute"><parent link="x"/><child link="tool0"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="b" type="revolute"><parent link="tool0"/><child link="x"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+  try {
+    load_urdf_chain(urdf, "base_link", "tool0");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::AnyOf(HasSubstr("kinematic loop"), HasSubstr("URDF parse error"), HasSubstr("not a descendant")));
+  }
 }
 
 TEST(Plausibility, FruitFilesInMillimetresAreWarned) {
