@@ -150,6 +150,7 @@ const std::vector<std::string> kFormats = {"FUNCTION",       "FULL_MATRIX",    "
                                            "UPPER_DIAG_ROW", "LOWER_DIAG_ROW", "UPPER_COL",      "LOWER_COL",
                                            "UPPER_DIAG_COL", "LOWER_DIAG_COL"};
 constexpr long long kMaxDimension = 10'000'000;
+constexpr double kMaxCoordinate = 1e15;  // doubles hold integers exactly to 2^53 ~ 9e15: distances stay exact
 constexpr long long kMaxExplicitDimension = 20'000;  // an explicit matrix beyond this does not fit in memory
 
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
@@ -355,6 +356,10 @@ class TspParser {
           throw InputError(at(line, key), tok[static_cast<std::size_t>(c) + 1],
                            std::string(c == 0 ? "x" : "y") + " coordinate of node " + tok[0] + " is not a finite number",
                            "a decimal number, e.g. 12.5 or 1.25e+01");
+        if (std::abs(v) > kMaxCoordinate)  // found by the fuzzer: 1e200 gave infinite EUC and NaN GEO distances
+          throw InputError(at(line, key), tok[static_cast<std::size_t>(c) + 1],
+                           std::string(c == 0 ? "x" : "y") + " coordinate of node " + tok[0] + " is too large",
+                           "|coordinate| <= 1e15 (distances must stay finite and exact to the unit)");
         out[idx][c] = v;
       }
       given_on[idx] = line;

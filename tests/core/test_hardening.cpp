@@ -253,6 +253,15 @@ TEST(SizeRefusals, CountsAreCheckedBeforeAllocating) {
   const InputError h = input_error([&] { parse_tsplib(huge, "huge.tsp"); });
   EXPECT_EQ(h.where().line, 3);
   EXPECT_THAT(h.what(), HasSubstr("too many nodes"));
+  // found by the TSPLIB fuzzer: coordinates so large that distances are infinite (EUC) or NaN (GEO)
+  for (const char* type : {"EUC_2D", "GEO"}) {
+    SCOPED_TRACE(type);
+    const std::string far = std::string("NAME : far\nTYPE : TSP\nDIMENSION : 2\nEDGE_WEIGHT_TYPE : ") + type +
+                            "\nNODE_COORD_SECTION\n1 -1e200 0\n2 4 1e308\nEOF\n";
+    const InputError f = input_error([&] { parse_tsplib(far, "far.tsp"); });
+    EXPECT_EQ(f.where().line, 6);
+    EXPECT_THAT(f.what(), HasSubstr("too large"));
+  }
   EXPECT_THROW(check_problem_size(max_problem_nodes() + 1, kAt), InputError);
   EXPECT_NO_THROW(check_problem_size(1000, kAt));
   EXPECT_THROW(generate_fruits_disc(100'000'000'000ull, 0.8, 0.6, 1), InputError);
