@@ -1,6 +1,8 @@
 #include "pickopt/calibration/transform_file.hpp"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -22,11 +24,24 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
+void check_frame_name(const std::string& name, const InputError::Where& where) {
+  // tf2 frame ids: printable text; a control character would not survive the YAML round trip (fuzzer finding)
+  const bool printable_ascii = std::all_of(name.begin(), name.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u >= 0x20 && u != 0x7F;
+  });
+  if (name.empty() || name.size() > 256 || !printable_ascii)
+    throw InputError(where, name, name.empty() ? "empty frame name" : "frame name with control characters or too long",
+                     "1..256 printable characters, e.g. base_link, camera_color_optical_frame");
+}
+
 Eigen::Vector3d StaticTransform::apply(const Eigen::Vector3d& p) const {
   return (affine ? *affine * p : rotation * p) + translation;
 }
 
 std::string static_transform_yaml(const StaticTransform& tf) {
+  check_frame_name(tf.parent_frame, {"option", 0, "parent frame"});
+  check_frame_name(tf.child_frame, {"option", 0, "child frame"});
   std::string s;
   s += "# camera pose in the robot base frame: p_parent = R(rotation) p_child + translation (metres)\n";
   s += "header:\n  frame_id: " + quoted(tf.parent_frame) + "\n";
@@ -68,7 +83,8 @@ StaticTransform static_transform_from_yaml(const std::string& text, const std::s
   };
   auto text_of = [&](const YAML::Node& n, const std::string& key) {
     if (!n.IsScalar()) throw InputError(where(n, key), "", "expected a frame name", "text");
-    return n.as<std::string>();
+    check_frame_name(n.Scalar(), where(n, key));
+    return n.Scalar();
   };
   StaticTransform tf;
   tf.parent_frame = text_of(child(child(root, "header", ""), "frame_id", "header"), "header.frame_id");

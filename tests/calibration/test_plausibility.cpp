@@ -8,6 +8,7 @@
 
 #include "pickopt/calibration/handeye_io.hpp"
 #include "pickopt/calibration/point_pairs.hpp"
+#include "pickopt/calibration/transform_file.hpp"
 #include "pickopt/core/errors.hpp"
 #include "pickopt_test.hpp"
 #include "point_pair_fixtures.hpp"
@@ -80,6 +81,22 @@ TEST_F(HostileCalibrationFiles, DeepJsonAndYamlAreInputErrorsNotCrashes) {
     }
     return std::string();
   }(), HasSubstr("is a directory"));
+}
+
+TEST(TransformFile, FrameNamesWithControlCharactersAreRefused) {
+  // found by the calibration-file fuzzer: a frame id "a\n" was written raw and read back differently
+  StaticTransform tf;
+  tf.parent_frame = "base_link";
+  tf.child_frame = "a\n";
+  EXPECT_THROW(static_transform_yaml(tf), InputError);
+  tf.child_frame = "";
+  EXPECT_THROW(static_transform_yaml(tf), InputError);
+  tf.child_frame = "camera_color_optical_frame";
+  const StaticTransform back = static_transform_from_yaml(static_transform_yaml(tf), "t.yaml");
+  EXPECT_EQ(back.child_frame, tf.child_frame);
+  EXPECT_THROW(static_transform_from_yaml("header: {frame_id: \"\"}\nchild_frame_id: \"a\\n\"\ntransform:\n  translation: "
+                                          "{x: 0, y: 1, z: 0}\n  rotation: {x: 0, y: 0, z: 0, w: 1}\n", "t.yaml"),
+               InputError);
 }
 
 TEST_F(HostileCalibrationFiles, PairCsvWithByteOrderMarkReads) {

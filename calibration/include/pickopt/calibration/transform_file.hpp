@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "pickopt/core/errors.hpp"
+
 namespace pickopt::calibration {
 
 struct StaticTransform {
@@ -22,7 +24,11 @@ struct StaticTransform {
   Eigen::Vector3d apply(const Eigen::Vector3d& child_point) const;
 };
 
+/// A tf2 frame id we can write and read back: 1..256 printable characters (InputError at `where` otherwise).
+void check_frame_name(const std::string& name, const InputError::Where& where);
+
 /// YAML text (numbers with 17 significant digits, so reading it back is exact).
+
 std::string static_transform_yaml(const StaticTransform& transform);
 /// Parse; InputError with file, line and key for missing keys, non-numbers, a zero quaternion, or an affine
 /// block that is not 9 numbers. The quaternion is normalised.
