@@ -1,12 +1,43 @@
-pickopt_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_descriptors.cpp descriptor_files
-  ${CMAKE_CURRENT_SOURCE_DIR}/descriptors/default.yaml)
+file(GLOB descriptor_yaml CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/descriptors/*.yaml)
+pickopt_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_descriptors.cpp descriptor_files ${descriptor_yaml})
 pickopt_library(experiments
   DEPS pickopt::core pickopt::solvers pickopt::energy pickopt::calibration
-       CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+       nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS yaml-cpp)
 target_sources(pickopt_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_descriptors.cpp)
+
+# What meta.json records about the build, taken when CMake configures (re-run cmake to refresh the commit).
+find_package(Git QUIET)
+set(PICKOPT_GIT_COMMIT "")
+set(PICKOPT_GIT_DIRTY -1)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${CMAKE_SOURCE_DIR} rev-parse HEAD
+                  OUTPUT_VARIABLE PICKOPT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+  if(git_rc EQUAL 0)
+    execute_process(COMMAND ${GIT_EXECUTABLE} -C ${CMAKE_SOURCE_DIR} status --porcelain --untracked-files=no
+                    OUTPUT_VARIABLE git_status ERROR_QUIET)
+    if(git_status STREQUAL "")
+      set(PICKOPT_GIT_DIRTY 0)
+    else()
+      set(PICKOPT_GIT_DIRTY 1)
+    endif()
+  else()
+    set(PICKOPT_GIT_COMMIT "")
+  endif()
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PICKOPT_VERSION=\"${PROJECT_VERSION}\";PICKOPT_GIT_COMMIT=\"${PICKOPT_GIT_COMMIT}\";PICKOPT_GIT_DIRTY=${PICKOPT_GIT_DIRTY};PICKOPT_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";PICKOPT_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}\";PICKOPT_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+
+# The command line: thin commands over the library (option parsing and printing only); only they use CLI11.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_common.cpp)
+add_library(pickopt_cli STATIC ${cli_srcs})
+target_include_directories(pickopt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
+target_link_libraries(pickopt_cli PUBLIC pickopt::experiments CLI11::CLI11 PRIVATE yaml-cpp)
+pickopt_warnings(pickopt_cli)
+
 add_executable(pickopt cli/main.cpp)
-target_link_libraries(pickopt PRIVATE pickopt::experiments)
+target_link_libraries(pickopt PRIVATE pickopt_cli)
 target_compile_definitions(pickopt PRIVATE PICKOPT_VERSION="${PROJECT_VERSION}")
 pickopt_warnings(pickopt)
 install(TARGETS pickopt EXPORT pickoptTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

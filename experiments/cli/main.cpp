@@ -23,7 +23,7 @@ constexpr std::size_t kMaxMessageBytes = 4096;
 
 struct Outcome {
   int code = 0;
-  std::string kind;     ///< "error", "cannot do this", "internal error"
+  std::string kind;     ///< "error", "cannot do this", "interrupted", "internal error"
   std::string message;  ///< empty on success
 };
 
@@ -54,6 +54,8 @@ void add_commands(CLI::App& app, Output& out) {
   pickopt::cli::add_solvers_command(app, out);
   pickopt::cli::add_bench_command(app, out);
   pickopt::cli::add_run_command(app, out);
+  pickopt::cli::add_merge_command(app, out);
+  pickopt::cli::add_report_command(app, out);
 }
 
 Outcome run(CLI::App& app, int argc, char** argv, Output& out) {
@@ -68,6 +70,8 @@ Outcome run(CLI::App& app, int argc, char** argv, Output& out) {
     return {};
   } catch (const CLI::ParseError& e) {  // every other CLI11 error is bad input, reported like ours
     return {2, "error", pickopt::cli::parse_error_as_input_error(app, e).what()};
+  } catch (const pickopt::cli::Interrupted& e) {  // Ctrl-C in a sweep: rows kept, 128 + SIGINT
+    return {130, "interrupted", e.what()};
   } catch (const pickopt::InputError& e) {
     return {2, "error", e.what()};
   } catch (const pickopt::InfeasibleError& e) {

@@ -181,13 +181,16 @@ struct AnnealOutcome {
   std::uint64_t accepted = 0;
   double tracking_error = 0;
   bool stagnated = false;
+  bool cancelled = false;
 };
 
 template <bool Closed, bool Asym>
 AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budget& budget, Progress& progress,
                      Rng& rng) {
   // Without any budget limit the per-move budget check is skipped and evaluations are counted per temperature.
-  const bool limited = budget.limited();
+  // A cancel flag alone is read once per temperature, keeping the per-move loop free of budget checks.
+  const bool limited = budget.max_evaluations > 0 || budget.max_time_s > 0 ||
+                       budget.target_cost > -std::numeric_limits<double>::infinity();
   const RouteFrame f = route_frame(p);
   AnnealOutcome out;
   out.best = random_route(p, rng);  // Zhang 4.2 step (1): a random initial solution
@@ -210,6 +213,10 @@ AnnealOutcome anneal(const SequencingProblem& p, const SaOptions& o, const Budge
 
   bool stopped = false;
   for (double T = o.Ts; can_move && !stopped && T >= o.Tf; T *= o.alpha) {  // Zhang step (5): T <- alpha T
+    if (budget.cancel && budget.cancel->load(std::memory_order_relaxed)) {
+      out.cancelled = true;
+      break;
+    }
     if (o.stagnation > 0 && out.steps - out.best_step >= o.stagnation) {
       out.stagnated = true;  // K temperatures in a row without a better best
       break;
@@ -274,6 +281,7 @@ SolverResult SaSolver::solve(const SequencingProblem& p, const Budget& budget, R
   best_cost = polish_route(p, best, best_cost, o_.polish, progress, rng);
   normalise_route(p, best);
   SolverResult res = progress.finish(std::move(best), best_cost);
+  if (a.cancelled) res.termination = Termination::Cancelled;
   res.metrics["best_step"] = static_cast<double>(a.best_step);
   res.metrics["temperature_steps"] = static_cast<double>(a.steps);
   res.metrics["stagnated"] = a.stagnated ? 1.0 : 0.0;

@@ -5,6 +5,7 @@
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/experiments/descriptor.hpp"
+#include "pickopt/experiments/runner.hpp"
 #include "pickopt_test.hpp"
 
 namespace pickopt::experiments {
@@ -48,8 +49,10 @@ TEST(DescriptorHardening, EveryBadValueIsAClearErrorAtItsLine) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.text);
     try {
-      const auto d = parse_descriptor(c.text, "study.yaml");
-      run_experiment(d);  // lower-layer checks (start/end against the nodes) run when the problem is built
+      const auto plan = make_plan(parse_descriptor(c.text, "study.yaml"));
+      std::vector<std::size_t> all(plan.runs.size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+      const ProblemSet problems(plan, all);  // lower-layer checks (start/end against the nodes) run when problems are built
       ADD_FAILURE() << "accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.where().file, "study.yaml") << e.what();

@@ -212,31 +212,5 @@ std::vector<double> parse_numbers_option(const std::string& text, const std::str
   return v;
 }
 
-std::string Table::str() const {
-  std::vector<std::size_t> width(header_.size(), 0);
-  auto grow = [&](const std::vector<std::string>& r) {
-    for (std::size_t i = 0; i < r.size() && i < width.size(); ++i) width[i] = std::max(width[i], r[i].size());
-  };
-  grow(header_);
-  for (const auto& r : rows_) grow(r);
-  std::ostringstream os;
-  auto emit = [&](const std::vector<std::string>& r) {
-    std::string line;
-    for (std::size_t i = 0; i < width.size(); ++i) {
-      const std::string cell = i < r.size() ? r[i] : "";
-      if (i) line += "  ";
-      if (i == 0) line += cell + std::string(width[i] - cell.size(), ' ');
-      else line += std::string(width[i] - cell.size(), ' ') + cell;
-    }
-    while (!line.empty() && line.back() == ' ') line.pop_back();
-    os << line << "\n";
-  };
-  emit(header_);
-  std::size_t total = 0;
-  for (auto w : width) total += w;
-  os << std::string(total + 2 * (width.size() - 1), '-') << "\n";
-  for (const auto& r : rows_) emit(r);
-  return os.str();
-}
 
 }  // namespace pickopt::cli

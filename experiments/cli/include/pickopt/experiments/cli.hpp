@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/experiments/text_table.hpp"
 
 namespace pickopt::cli {
 
@@ -87,17 +88,8 @@ std::string write_standard_output(const std::string& text);
 /// Parse "a,b,c" of finite doubles for option `option` with exactly `count` values (0 = any count).
 std::vector<double> parse_numbers_option(const std::string& text, const std::string& option, std::size_t count);
 
-/// Simple aligned text table for people (the json format is the machine contract).
-class Table {
- public:
-  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
-  std::string str() const;
-
- private:
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
+/// Aligned text table for people (the json format is the machine contract).
+using Table = experiments::TextTable;
 
 // Subcommands; each adds itself to the app and sets a callback that fills `out`.
 void add_robots_command(CLI::App& app, Output& out);
@@ -111,6 +103,14 @@ void add_solve_command(CLI::App& app, Output& out);       // experiments/src/cmd
 void add_solvers_command(CLI::App& app, Output& out);     // experiments/src/cmd_solve.cpp
 void add_bench_command(CLI::App& app, Output& out);       // experiments/src/cmd_bench.cpp
 void add_run_command(CLI::App& app, Output& out);         // experiments/src/cmd_run.cpp
+void add_merge_command(CLI::App& app, Output& out);       // experiments/src/cmd_run.cpp
+void add_report_command(CLI::App& app, Output& out);      // experiments/src/cmd_run.cpp
+
+/// A sweep stopped by Ctrl-C: its finished rows are kept; the message says how to resume (exit code 130).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// What `pickopt` with no arguments runs (the embedded default experiment).
 void run_default(Output& out);

@@ -1,0 +1,300 @@
+// pickopt run [DESCRIPTOR] (and the no-argument default), pickopt merge, pickopt report: option parsing and
+// printing only; the run model, runner and reports are library code (run_model.hpp, runner.hpp, report.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+
+#include "pickopt/core/file_output.hpp"
+#include "pickopt/core/text_io.hpp"
+#include "pickopt/experiments/cli.hpp"
+#include "pickopt/experiments/descriptor.hpp"
+#include "pickopt/experiments/report.hpp"
+#include "pickopt/experiments/run_model.hpp"
+#include "pickopt/experiments/runner.hpp"
+
+namespace pickopt::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void on_interrupt(int) { g_cancel.store(true); }  // SA_RESETHAND: a second Ctrl-C ends the process
+
+// SIGINT sets the cancel flag while a sweep runs; the previous handler comes back afterwards.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_cancel = false;
+    struct sigaction sa{};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &previous_);
+  }
+  ~InterruptGuard() { sigaction(SIGINT, &previous_, nullptr); }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  struct sigaction previous_{};
+};
+
+// An output directory: '' refused, an existing path must be a directory, a new one needs an existing parent.
+CLI::Option* add_directory_option(CLI::App* sub, const std::string& name, std::string& field, const std::string& doc) {
+  auto parse = [&field, name](const std::string& path) {
+    const InputError::Where where = option_where(name);
+    if (path.empty()) throw InputError(where, path, "empty directory name", "a directory (created when missing)");
+    std::error_code ec;
+    if (fs::exists(path, ec) && !fs::is_directory(path, ec)) throw InputError(where, path, "exists and is not a directory", "a directory");
+    if (!fs::exists(path, ec)) {
+      fs::path parent = fs::path(path).parent_path();
+      if (parent.empty()) parent = ".";
+      if (!fs::is_directory(parent, ec)) throw InputError(where, path, "its parent folder does not exist", "a directory in an existing folder");
+    }
+    field = path;
+  };
+  return add_parsed_option(sub, name, parse, doc, "DIR", "");
+}
+
+struct Shard {
+  std::size_t index = 0, count = 1;
+};
+
+Shard parse_shard(const std::string& text, const InputError::Where& where) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw InputError(where, text, "expected i/N", "i/N with 0 <= i < N, e.g. 0/4");
+  Shard s;
+  try {
+    s.count = parse_unsigned(text.substr(slash + 1), where, 1, 1'000'000);
+    s.index = parse_unsigned(text.substr(0, slash), where, 0, s.count - 1);
+  } catch (const InputError&) {
+    throw InputError(where, text, "not a shard i/N", "i/N with 0 <= i < N <= 1000000, e.g. 0/4");
+  }
+  return s;
+}
+
+// SLURM job arrays: SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT.
+std::optional<Shard> slurm_shard() {
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (!count || !id) return std::nullopt;
+  Shard s;
+  s.count = parse_unsigned(count, {"environment", 0, "SLURM_ARRAY_TASK_COUNT"}, 1, 1'000'000);
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const std::uint64_t lo = min ? parse_unsigned(min, {"environment", 0, "SLURM_ARRAY_TASK_MIN"}, 0) : 0;
+  const std::uint64_t task = parse_unsigned(id, {"environment", 0, "SLURM_ARRAY_TASK_ID"}, lo, lo + s.count - 1);
+  s.index = static_cast<std::size_t>(task - lo);
+  return s;
+}
+
+std::string swept_text(const experiments::RunPlan& plan, const experiments::PlannedRun& run) {
+  std::string s;
+  for (const auto& v : plan.descriptor.entries[run.entry].points[run.point]) { if (!s.empty()) s += ", "; s += v.key + "=" + v.value; }
+  return s;
+}
+
+struct RunArgs {
+  std::string file, out_dir, rows_out, shard_text;
+  unsigned threads = 1;
+  bool resume = false, retry_failed = false, dry_run = false;
+  Format format = Format::Table;
+};
+
+void run_command(const RunArgs& a, Output& out) {
+  const auto d = a.file.empty() ? experiments::default_descriptor() : experiments::load_descriptor(a.file);
+  const auto plan = experiments::make_plan(d);
+  experiments::RunnerOptions o;
+  o.out_dir = a.out_dir;
+  o.threads = a.threads;
+  o.resume = a.resume || a.retry_failed;
+  o.retry_failed = a.retry_failed;
+  o.descriptor = a.file.empty() ? "embedded:default.yaml" : a.file;
+  if (!a.shard_text.empty()) {
+    const Shard s = parse_shard(a.shard_text, option_where("--shard"));
+    o.shard = s.index;
+    o.shards = s.count;
+  } else if (const auto s = slurm_shard()) {
+    o.shard = s->index;
+    o.shards = s->count;
+  }
+  if ((a.resume || a.retry_failed) && a.out_dir.empty())
+    throw InputError(option_where(a.resume ? "--resume" : "--retry-failed"), "", "needs --out DIR", "--out DIR of the sweep to resume");
+  if (a.dry_run) {
+    const auto sel = experiments::select_runs(plan, o);
+    std::vector<std::string> warnings;
+    const experiments::ProblemSet problems(plan, sel.to_execute(), &warnings);  // scenarios checked as a real run would
+    for (const auto& w : warnings) out.warn(w);
+    using experiments::RunAction;
+    if (a.format == Format::Json) {
+      json j{{"experiment", d.name}, {"planned", plan.runs.size()}};
+      const std::pair<RunAction, const char*> kinds[] = {{RunAction::Run, "run"}, {RunAction::Rerun, "rerun"}, {RunAction::SkipDone, "skip"},
+                                                         {RunAction::SkipFailed, "skip_failed"}, {RunAction::OtherShard, "other_shard"}};
+      for (const auto& [act, key] : kinds) {
+        json ids = json::array();
+        for (std::size_t i = 0; i < plan.runs.size(); ++i)
+          if (sel.action[i] == act) ids.push_back(plan.runs[i].id);
+        j[key] = ids;
+      }
+      out.json(j);
+      return;
+    }
+    out.line(fmt::format("dry run of experiment {}: {} runs in the plan; {} to run, {} to rerun (failed), {} to skip (done), "
+                         "{} to skip (failed), {} in other shards",
+                         d.name, plan.runs.size(), sel.count(RunAction::Run), sel.count(RunAction::Rerun), sel.count(RunAction::SkipDone),
+                         sel.count(RunAction::SkipFailed), sel.count(RunAction::OtherShard)));
+    experiments::TextTable t({"index", "run id", "entry", "swept", "repetition", "action"});
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+      if (sel.action[i] == RunAction::OtherShard) continue;
+      const auto& r = plan.runs[i];
+      t.row({std::to_string(i), r.id, d.entries[r.entry].label, swept_text(plan, r), std::to_string(r.repetition), to_string(sel.action[i])});
+    }
+    out.text += t.str();
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  experiments::SweepOutcome res;
+  {
+    InterruptGuard guard;
+    o.cancel = &g_cancel;
+    res = experiments::run_sweep(plan, o);
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& w : res.warnings) out.warn(w);
+  if (res.cancelled) {
+    std::string resume = "pickopt run " + (a.file.empty() ? std::string() : a.file + " ") + "--out " + (a.out_dir.empty() ? "DIR" : a.out_dir);
+    if (o.shards > 1) resume += fmt::format(" --shard {}/{}", o.shard, o.shards);
+    resume += " --resume";
+    throw Interrupted(fmt::format("{} runs finished and kept ({} failed), {} abandoned or not started; {}", res.finished, res.failed,
+                                  res.selection.to_execute().size() - res.finished,
+                                  a.out_dir.empty() ? "rows were in memory only: run with --out DIR to keep them and resume"
+                                                    : "resume with: " + resume));
+  }
+  // Rows for the table: everything in DIR (earlier sessions and shards too), else this session's.
+  const std::vector<json> rows = a.out_dir.empty() ? res.rows : experiments::read_rows(a.out_dir);
+  double reference = std::numeric_limits<double>::infinity();
+  for (const auto& r : rows)
+    if (!d.reference.empty() && r.value("entry", "") == d.reference && r.value("status", "") == "ok") reference = std::min(reference, r["cost"].get<double>());
+  std::vector<json> shown = rows;
+  for (auto& r : shown)
+    if (std::isfinite(reference) && r.value("status", "") == "ok") r["gap"] = (r["cost"].get<double>() - reference) / reference;
+  if (!a.rows_out.empty()) {
+    std::string lines;
+    for (const auto& r : shown) lines += r.dump() + "\n";
+    write_file_atomically(a.rows_out, lines, option_where("--rows"));
+  }
+  using experiments::RunAction;
+  if (a.format == Format::Json) {
+    json j{{"experiment", d.name}, {"rows", shown}};
+    if (!shown.empty()) {
+      j["instance"] = shown.front().value("instance", "");
+      j["n"] = shown.front().value("n", 0);
+    }
+    if (!a.out_dir.empty()) {
+      j["out"] = a.out_dir;
+      j["planned"] = plan.runs.size();
+      j["finished"] = res.finished;
+      j["failed"] = res.failed;
+      j["skipped"] = res.selection.count(RunAction::SkipDone) + res.selection.count(RunAction::SkipFailed);
+    }
+    out.json(j);
+    return;
+  }
+  out.text += experiments::sweep_table(plan, rows);
+  if (!a.out_dir.empty())
+    out.line(fmt::format("{} runs in the plan; {} finished now ({} failed) in {:.2f} s on {} thread(s), {} skipped; rows in {}/runs*.jsonl, "
+                         "{}/runs.csv; summary: pickopt report {}",
+                         plan.runs.size(), res.finished, res.failed, wall_s, o.threads,
+                         res.selection.count(RunAction::SkipDone) + res.selection.count(RunAction::SkipFailed), a.out_dir, a.out_dir, a.out_dir));
+  else if (res.failed > 0)
+    out.line(fmt::format("{} of {} runs failed (see --format json for their messages)", res.failed, res.finished));
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("run", "run an experiment descriptor (YAML); without a file, the embedded default");
+  static RunArgs a;
+  sub->add_option("descriptor", a.file,
+                  "experiment descriptor file, or a shipped one by name (embedded:zhang2024_table2); default: the embedded default");
+  add_directory_option(sub, "--out", a.out_dir,
+                       "write resolved.yaml, plan.jsonl, meta.json, rows as they finish (runs*.jsonl) and runs.csv to this directory");
+  add_integer_option(sub, "--threads", a.threads, 1u, 1024u, "worker threads");
+  add_parsed_option(sub, "--shard", [](const std::string& t) { parse_shard(t, option_where("--shard")); a.shard_text = t; },
+                    "take the runs whose plan index % N == i (default: SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT, else all)",
+                    "i/N", "");
+  sub->add_flag("--resume", a.resume, "skip the runs that have an ok row in --out DIR (the descriptor must resolve as before)");
+  sub->add_flag("--retry-failed", a.retry_failed, "with --resume: also rerun the runs whose rows are failed");
+  sub->add_flag("--dry-run", a.dry_run, "print the runs to do, rerun and skip, and run nothing");
+  add_output_option(sub, "--rows", a.rows_out, "also write one JSON row per run to this file (JSON Lines)");
+  add_format_option(sub, a.format);
+  sub->callback([&out] { run_command(a, out); });
+}
+
+void add_merge_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("merge", "join the output directories of shards or sessions of one experiment (duplicates removed by run id)");
+  static std::vector<std::string> dirs;
+  static std::string out_dir;
+  sub->add_option("dirs", dirs, "output directories of pickopt run --out")->required();
+  add_directory_option(sub, "--out", out_dir, "the merged directory (created when missing; may be one of the inputs)")->required();
+  sub->callback([&out] {
+    const std::size_t n = experiments::merge_outputs(dirs, out_dir);
+    out.line(fmt::format("merged {} rows from {} directories into {}", n, dirs.size(), out_dir));
+  });
+}
+
+void add_report_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("report", "summary tables of a run directory: min, mean, std, median, count, failed per group");
+  static std::string dir, group_by, format = "table", layout = "plain";
+  sub->add_option("dir", dir, "output directory of pickopt run --out")->required();
+  add_parsed_option(sub, "--group-by", [](const std::string& t) { group_by = t; },
+                    "comma-separated row columns (Ts = options.Ts); default: entry and every swept column", "KEYS", "");
+  const std::vector<std::string> formats{"table", "json", "csv", "markdown", "latex"};
+  add_parsed_option(sub, "--format", [formats](const std::string& t) {
+    if (std::find(formats.begin(), formats.end(), t) == formats.end())
+      throw InputError(option_where("--format"), t, "unknown output format" + suggest(t, formats), "table, json, csv, markdown, latex");
+    format = t;
+  }, "output format: table, json (contract), csv, markdown, latex", "table|json|csv|markdown|latex", "table");
+  add_parsed_option(sub, "--layout", [](const std::string& t) {
+    if (t != "plain" && t != "zhang")
+      throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang"}), "plain, zhang");
+    layout = t;
+  }, "zhang: Zhang et al. 2024 Tables 2-4 (min / mean / std of the cost, mean temperature steps executed)", "plain|zhang", "plain");
+  sub->callback([&out] {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw InputError(option_where("DIR"), dir, "not a directory", "an output directory of pickopt run --out");
+    std::size_t torn = 0;
+    const auto rows = experiments::read_rows(dir, &torn);
+    if (torn > 0) out.warn(fmt::format("{}: {} row line(s) that do not parse were skipped (a write cut by a kill)", dir, torn));
+    if (rows.empty()) throw InputError(option_where("DIR"), dir, "holds no rows (runs*.jsonl)", "an output directory of pickopt run --out");
+    std::vector<std::string> columns;
+    if (group_by.empty()) {
+      columns = experiments::default_group_columns(rows);
+    } else {
+      std::vector<std::string> keys;
+      for (const auto& k : split_trimmed(group_by, ','))
+        if (!k.empty()) keys.push_back(k);
+      columns = experiments::resolve_group_columns(rows, keys);
+    }
+    const auto groups = experiments::summarize(rows, columns);
+    const bool zhang = layout == "zhang";
+    if (format == "json") out.json(experiments::groups_json(groups));
+    else if (format == "csv") out.text += experiments::groups_csv(groups, columns);
+    else if (format == "markdown") out.text += experiments::groups_table(groups, columns, zhang).markdown();
+    else if (format == "latex") out.text += experiments::groups_table(groups, columns, zhang).latex();
+    else out.text += experiments::groups_table(groups, columns, zhang).str();
+  });
+}
+
+void run_default(Output& out) { run_command(RunArgs{}, out); }
+
+}  // namespace pickopt::cli
