@@ -13,6 +13,7 @@ option(PICKOPT_WERROR "Treat warnings as errors" OFF)
 option(PICKOPT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PICKOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PICKOPT_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(PICKOPT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see the `fuzz` preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
@@ -34,6 +35,9 @@ if(PICKOPT_BUILD_TESTS)
 endif()
 if(PICKOPT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PICKOPT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install + exported package config -------------------------------------------------------

@@ -1,0 +1,14 @@
+# The default pickopt experiment (what `pickopt` runs with no arguments).
+name: zhang2024-default
+description: random traversal vs SA (Zhang defaults) vs NN + local search vs proven optimum, 20 fruits
+problem:
+  generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
+  metric: 2d
+  end: closed
+seed: 1
+reference: proven optimum
+entries:
+  - {label: random traversal, solver: random, runs: 10}
+  - {label: SA (Zhang defaults), solver: sa, runs: 10, set: {Ts: 3000, Tf: 0.02, alpha: 0.99, M: 150}}
+  - {label: nearest neighbour + local search, solver: ls, runs: 1}
+  - {label: proven optimum, solver: bnb, runs: 1}
