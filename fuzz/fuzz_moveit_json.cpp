@@ -6,7 +6,7 @@
 #include "pickopt/calibration/handeye_io.hpp"
 
 namespace {
-// TEMPORARY (PICKOPT_FUZZ_SKIP_KNOWN=1 only): pending library fixes, see fuzz/README.md.
+// Findings to step over with PICKOPT_FUZZ_SKIP_KNOWN=1 while a library fix is pending (none now; fuzz/README.md).
 const std::vector<pickopt_fuzz::Known> kKnown = {
     {"F1", "out_of_range", "out_of_range.406"},  // nlohmann number overflow ("1e400") escapes read_moveit_pose_samples
 };
