@@ -85,6 +85,12 @@ std::string joint_type_name(int type) {
 RobotModel load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link) {
   const std::string text = read_text_file(path, "URDF file", "a readable URDF (XML) file");
 
+  // TinyXML 2.6 (under urdfdom) reads past the buffer on malformed UTF-8 (fuzzer finding F6): refuse it first.
+  if (const std::size_t bad = invalid_utf8_offset(text); bad != std::string::npos) {
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+    throw InputError({path, line, "robot"}, text.substr(bad, 4), "not valid UTF-8 text (byte " + std::to_string(bad) + ")",
+                     "a URDF (XML) file in UTF-8");
+  }
   std::string parse_errors;
   const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(text, parse_errors);
   if (!model)

@@ -284,6 +284,17 @@ TEST_F(FileIo, AUrdfWithAKinematicLoopIsRefusedNotAHang) {
   }
 }
 
+TEST_F(FileIo, AUrdfWithMalformedUtf8IsRefusedBeforeTheXmlParser) {
+  // found by the URDF fuzzer: TinyXML 2.6 read past its buffer on lone UTF-8 lead bytes (ASan heap-buffer-overflow)
+  const std::string urdf = write("bad.urdf", "<robot name=\"r\">\n<link name=\"base_link\"/>\n<!-- \xCE\xCE\xCE -->\n</robot>\n");
+  const InputError e = input_error([&] { load_urdf_chain(urdf, "base_link", "tool0"); });
+  EXPECT_EQ(e.where().line, 3);
+  EXPECT_THAT(e.what(), HasSubstr("not valid UTF-8"));
+  EXPECT_EQ(invalid_utf8_offset("caf\xC3\xA9 ok"), std::string_view::npos);
+  EXPECT_EQ(invalid_utf8_offset("ab\xCE\n"), 2u);
+  EXPECT_EQ(invalid_utf8_offset(std::string_view("a\0b", 3)), 1u);
+}
+
 TEST(Plausibility, FruitFilesInMillimetresAreWarned) {
   const auto mm = parse_fruits_csv("id,x,y,z\n1,450,100,350\n2,400,-150,300\n3,500,50,450\n", "mm.csv");
   const auto w = fruit_plausibility_warnings(mm, "mm.csv");

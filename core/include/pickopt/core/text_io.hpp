@@ -26,6 +26,9 @@ std::vector<std::string> split_trimmed(const std::string& line, char delimiter);
 /// `text` without a leading UTF-8 byte-order mark (spreadsheets write one).
 std::string_view strip_bom(std::string_view text);
 
+/// Offset of the first byte of `text` that does not start a valid UTF-8 sequence (or is NUL), npos when none.
+std::size_t invalid_utf8_offset(std::string_view text);
+
 /// Largest input file a reader accepts (the biggest shipped TSPLIB file is 0.1 MB; pr2392 with coordinates 0.1 MB).
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{256} << 20;
 
