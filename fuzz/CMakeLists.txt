@@ -39,7 +39,4 @@ foreach(entry ${pickopt_fuzz_readers})
   pickopt_warnings(fuzz_${reader})
   add_dependencies(fuzzers fuzz_${reader})
 endforeach()
-# fuzz_urdf parses the input with urdfdom itself to step over a known finding (PICKOPT_FUZZ_SKIP_KNOWN, see README)
-target_include_directories(fuzz_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(fuzz_urdf PRIVATE ${urdfdom_LIBRARIES})
 

@@ -7,9 +7,7 @@
 
 namespace {
 // Findings to step over with PICKOPT_FUZZ_SKIP_KNOWN=1 while a library fix is pending (none now; fuzz/README.md).
-const std::vector<pickopt_fuzz::Known> kKnown = {
-    {"F1", "out_of_range", "out_of_range.406"},  // nlohmann number overflow ("1e400") escapes read_moveit_pose_samples
-};
+const std::vector<pickopt_fuzz::Known> kKnown = {};
 
 void check_pose(const Eigen::Isometry3d& t) {
   using pickopt_fuzz::require;

@@ -9,9 +9,7 @@
 
 namespace {
 // Findings to step over with PICKOPT_FUZZ_SKIP_KNOWN=1 while a library fix is pending (none now; fuzz/README.md).
-const std::vector<pickopt_fuzz::Known> kKnown = {
-    {"F1", "out_of_range", "out_of_range.406"},  // content detection sends '[1e400' to the MoveIt JSON reader
-};
+const std::vector<pickopt_fuzz::Known> kKnown = {};
 
 void check_pose(const Eigen::Isometry3d& t) {
   using pickopt_fuzz::require;

@@ -28,8 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         } catch (const pickopt::InputError& e) {
           pickopt_fuzz::finding("static_transform_yaml output refused by static_transform_from_yaml", e.what());
         }
-        require(back.parent_frame == t.parent_frame && back.child_frame == t.child_frame, "frame names round-trip",
-                "F2");  // TEMPORARY with PICKOPT_FUZZ_SKIP_KNOWN=1: control characters written raw (fuzz/README.md)
+        require(back.parent_frame == t.parent_frame && back.child_frame == t.child_frame,
+                "frame names round-trip");  // control characters were once written raw (F2, fuzz/README.md)
         require(back.translation == t.translation, "translation round-trips exactly");
         require(back.affine.has_value() == t.affine.has_value(), "affine block round-trips");
       },

@@ -23,9 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::size_t last = n - 1;
         require(inst.cost->cost(0, 0) == 0 && inst.cost->cost(last, last) == 0, "cost(i, i) = 0");
         const double a = inst.cost->cost(0, last), b = inst.cost->cost(last, 0);
-        // TEMPORARY "F5" with PICKOPT_FUZZ_SKIP_KNOWN=1: huge coordinates give inf (EUC_2D, ATT, CEIL_2D) or NaN (GEO)
-        // distances (fuzz/README.md).
-        require(std::isfinite(a) && std::isfinite(b), "costs are finite", "F5");
+        // Finite: huge coordinates once gave inf (EUC_2D, ATT, CEIL_2D) or NaN (GEO) distances (F5, fuzz/README.md).
+        require(std::isfinite(a) && std::isfinite(b), "costs are finite");
         require(!(a < 0) && !(b < 0), "costs are not negative");
       },
       kKnown);

@@ -1,9 +1,6 @@
 // libFuzzer target: URDF chain import (pickopt::load_urdf_chain, core/src/urdf_chain.cpp, via urdfdom/TinyXML).
 // The reader takes a path: the input goes to a per-process file on /dev/shm. The chain is asked for between the
 // links "base_link" and "tool0" (the seeds use those names), then once more between "world" and "tool0".
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
-
 #include "fuzz_common.hpp"
 #include "pickopt/core/robot.hpp"
 #include "pickopt/core/robot_io.hpp"
@@ -16,33 +13,8 @@ extern "C" __attribute__((used, visibility("default"))) const char* __lsan_defau
 }
 
 namespace {
+// Findings to step over with PICKOPT_FUZZ_SKIP_KNOWN=1 while a library fix is pending (none now; fuzz/README.md).
 const std::vector<pickopt_fuzz::Known> kKnown = {};
-
-/// TEMPORARY (PICKOPT_FUZZ_SKIP_KNOWN=1 only), finding F4: load_urdf_chain walks parent joints from the tip without
-/// a bound and never ends when urdfdom accepts a cycle above the tip link. Such inputs are skipped here.
-class QuietLog : public console_bridge::OutputHandler {
- public:
-  void log(const std::string&, console_bridge::LogLevel, const char*, int) override {}
-};
-bool tip_in_cycle(const std::string& xml, const char* tip) {
-  QuietLog quiet;
-  console_bridge::useOutputHandler(&quiet);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(xml);
-  } catch (...) {
-  }
-  console_bridge::restorePreviousOutputHandler();
-  if (!model) return false;
-  std::vector<urdf::LinkSharedPtr> links;
-  model->getLinks(links);
-  urdf::LinkConstSharedPtr link = model->getLink(tip);
-  for (std::size_t steps = 0; link && link->parent_joint; ++steps) {
-    if (steps > links.size()) return true;
-    link = model->getLink(link->parent_joint->parent_link_name);
-  }
-  return false;
-}
 
 void load(const std::string& path, const char* base, const char* tip) {
   const pickopt::RobotModel m = pickopt::load_urdf_chain(path, base, tip);
@@ -57,7 +29,6 @@ void load(const std::string& path, const char* base, const char* tip) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const pickopt_fuzz::InputFile file("robot.urdf");
-  if (pickopt_fuzz::skip_known() && tip_in_cycle(pickopt_fuzz::as_text(data, size), "tool0")) return 0;
   const std::string& path = file.write(data, size);
   pickopt_fuzz::expect_clean([&] { load(path, "base_link", "tool0"); }, kKnown);
   pickopt_fuzz::expect_clean([&] { load(path, "world", "tool0"); }, kKnown);
