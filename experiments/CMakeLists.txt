@@ -30,10 +30,22 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp PROPE
   "PICKOPT_VERSION=\"${PROJECT_VERSION}\";PICKOPT_GIT_COMMIT=\"${PICKOPT_GIT_COMMIT}\";PICKOPT_GIT_DIRTY=${PICKOPT_GIT_DIRTY};PICKOPT_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";PICKOPT_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}\";PICKOPT_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 # The command line: thin commands over the library (option parsing and printing only); only they use CLI11.
-file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_common.cpp)
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_common.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_support.cpp)
 add_library(pickopt_cli STATIC ${cli_srcs})
 target_include_directories(pickopt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(pickopt_cli PUBLIC pickopt::experiments CLI11::CLI11 PRIVATE yaml-cpp)
+# `mpirun -np K pickopt run FILE --out DIR` (cli/mpi_support.hpp): built when OpenMPI is found.
+find_package(MPI QUIET COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(pickopt_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(pickopt_cli PRIVATE PICKOPT_HAVE_MPI=1)
+  set(PICKOPT_HAVE_MPI ON CACHE INTERNAL "pickopt run supports MPI ranks")
+  message(STATUS "pickopt: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING}): pickopt run supports mpirun")
+else()
+  set(PICKOPT_HAVE_MPI OFF CACHE INTERNAL "pickopt run supports MPI ranks")
+  message(STATUS "pickopt: MPI not found: pickopt run refuses to start under mpirun")
+endif()
 pickopt_warnings(pickopt_cli)
 
 add_executable(pickopt cli/main.cpp)

@@ -28,6 +28,11 @@ pickopt_test_suite(solvers DEPS pickopt::solvers)
 pickopt_test_suite(calibration DEPS pickopt::calibration)
 pickopt_test_suite(experiments DEPS pickopt::experiments)
 
+# The 2-rank MPI test of `pickopt run` (tests/experiments/test_cli_run.cpp) when pickopt is built with MPI.
+if(PICKOPT_HAVE_MPI AND TARGET test_experiments AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_experiments PRIVATE PICKOPT_TEST_HAVE_MPI=1 PICKOPT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
 foreach(suite experiments calibration)
   if(TARGET test_${suite})
     add_dependencies(test_${suite} pickopt)

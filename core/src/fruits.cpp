@@ -152,6 +152,79 @@ std::vector<Fruit> generate_fruits_disc(std::size_t n, double radius_m, double h
   return fruits;
 }
 
+namespace {
+void check_positive(double v, const char* key, const char* what) {
+  if (!std::isfinite(v) || v <= 0) throw InputError({"option", 0, key}, std::to_string(v), std::string(what) + " must be positive", "> 0 m");
+}
+void check_finite(double v, const char* key) {
+  if (!std::isfinite(v)) throw InputError({"option", 0, key}, std::to_string(v), "must be finite", "a finite length in m");
+}
+std::vector<Fruit> numbered(std::size_t n) {
+  check_problem_size(n, {"option", 0, "fruits"});  // before allocating n fruits
+  std::vector<Fruit> fruits(n);
+  for (std::size_t k = 0; k < n; ++k) fruits[k].id = std::to_string(k + 1);
+  return fruits;
+}
+}  // namespace
+
+std::vector<Fruit> generate_fruits_rectangle(std::size_t n, double width_m, double depth_m, double height_m, std::uint64_t seed) {
+  check_positive(width_m, "width_m", "rectangle width");
+  check_positive(depth_m, "depth_m", "rectangle depth");
+  check_finite(height_m, "height_m");
+  std::vector<Fruit> fruits = numbered(n);
+  Rng rng(seed);
+  for (auto& f : fruits) {
+    const double x = rng.uniform(-0.5 * depth_m, 0.5 * depth_m);
+    const double y = rng.uniform(-0.5 * width_m, 0.5 * width_m);
+    f.position_m = Eigen::Vector3d(x, y, height_m);
+  }
+  return fruits;
+}
+
+std::vector<Fruit> generate_fruits_clusters(std::size_t n, std::size_t clusters, double radius_m, double cluster_radius_m,
+                                            double height_m, std::uint64_t seed) {
+  if (clusters == 0) throw InputError({"option", 0, "clusters"}, "0", "at least one cluster is needed", ">= 1");
+  check_positive(radius_m, "radius_m", "disc radius");
+  check_positive(cluster_radius_m, "cluster_radius_m", "cluster radius");
+  check_finite(height_m, "height_m");
+  std::vector<Fruit> fruits = numbered(n);
+  Rng rng(seed);
+  std::vector<Eigen::Vector3d> centres(std::min(clusters, std::max<std::size_t>(n, 1)));
+  for (auto& c : centres) {  // uniform by area, as generate_fruits_disc
+    const double r = radius_m * std::sqrt(rng.uniform());
+    const double phi = 2.0 * M_PI * rng.uniform();
+    c = Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), height_m);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Vector3d d;
+    do {  // uniform in the unit ball by rejection from the cube (acceptance pi/6)
+      d = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    } while (d.squaredNorm() > 1.0);
+    fruits[k].position_m = centres[k % centres.size()] + cluster_radius_m * d;
+  }
+  return fruits;
+}
+
+std::vector<Fruit> generate_fruits_trellis(std::size_t n, std::size_t rows, double width_m, double distance_m, double height_m,
+                                           double row_spacing_m, double jitter_m, std::uint64_t seed) {
+  if (rows == 0) throw InputError({"option", 0, "rows"}, "0", "at least one row is needed", ">= 1");
+  check_positive(width_m, "width_m", "trellis width");
+  check_positive(distance_m, "distance_m", "trellis distance");
+  check_positive(row_spacing_m, "row_spacing_m", "row spacing");
+  check_finite(height_m, "height_m");
+  if (!std::isfinite(jitter_m) || jitter_m < 0) throw InputError({"option", 0, "jitter_m"}, std::to_string(jitter_m), "jitter must not be negative", ">= 0 m");
+  std::vector<Fruit> fruits = numbered(n);
+  Rng rng(seed);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double y = rng.uniform(-0.5 * width_m, 0.5 * width_m);
+    const double dx = rng.uniform(-jitter_m, jitter_m);
+    const double dz = rng.uniform(-jitter_m, jitter_m);
+    const double z = height_m + static_cast<double>(k % rows) * row_spacing_m;
+    fruits[k].position_m = Eigen::Vector3d(distance_m + dx, y, z + dz);
+  }
+  return fruits;
+}
+
 EuclideanCost::EuclideanCost(std::vector<Eigen::Vector3d> points, int dimensions) : points_(std::move(points)), dims_(dimensions) {
   if (dims_ != 2 && dims_ != 3)
     throw InputError({"option", 0, "dimensions"}, std::to_string(dims_), "Euclidean cost dimension not supported", "2 or 3");

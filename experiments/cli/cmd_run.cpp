@@ -11,6 +11,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <unistd.h>
+
+#include "mpi_support.hpp"
 
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/text_io.hpp"
@@ -19,6 +22,8 @@
 #include "pickopt/experiments/report.hpp"
 #include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/runner.hpp"
+#include "pickopt/experiments/task.hpp"
+#include "pickopt/experiments/text_table.hpp"
 
 namespace pickopt::cli {
 namespace {
@@ -105,14 +110,80 @@ std::string swept_text(const experiments::RunPlan& plan, const experiments::Plan
 
 struct RunArgs {
   std::string file, out_dir, rows_out, shard_text;
+  std::vector<std::string> overrides;  ///< key=value in the descriptor's own key paths
   unsigned threads = 1;
-  bool resume = false, retry_failed = false, dry_run = false;
+  bool resume = false, retry_failed = false, dry_run = false, quiet = false;
   Format format = Format::Table;
 };
 
-void run_command(const RunArgs& a, Output& out) {
-  const auto d = a.file.empty() ? experiments::default_descriptor() : experiments::load_descriptor(a.file);
+// `pickopt run key=value ...` without a file: the first positional is an override of the embedded default.
+void split_positionals(RunArgs& a) {
+  std::error_code ec;
+  if (!a.file.empty() && a.file.find('=') != std::string::npos && !fs::exists(a.file, ec)) {
+    a.overrides.insert(a.overrides.begin(), a.file);
+    a.file.clear();
+  }
+}
+
+experiments::ExperimentDescriptor descriptor_of(const RunArgs& a) {
+  if (a.file.empty() && a.overrides.empty()) return experiments::default_descriptor();
+  return experiments::load_descriptor(a.file.empty() ? "embedded:default" : a.file, a.overrides);
+}
+
+// Progress on stderr: a bar with rate and ETA redrawn in place on a terminal, else a plain line every 10 s.
+class ProgressDisplay {
+ public:
+  ProgressDisplay(std::size_t total, bool enabled, std::string prefix)
+      : total_(total), enabled_(enabled && total > 0), tty_(::isatty(2) == 1), prefix_(std::move(prefix)),
+        t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+  void row(const json& r) {
+    ++done_;
+    if (r.value("status", "") != "ok") ++failed_;
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (tty_ ? (since < 0.1 && done_ < total_) : (since < 10.0)) return;
+    last_ = now;
+    draw(now);
+  }
+  void finish() {
+    if (enabled_ && tty_ && done_ > 0) {
+      draw(std::chrono::steady_clock::now());
+      std::fputs("\n", stderr);
+    }
+  }
+
+ private:
+  void draw(std::chrono::steady_clock::time_point now) {
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - std::min(done_, total_)) / rate : 0;
+    const std::string counts = fmt::format("{}/{} runs, {} failed, {:.1f} runs/s, ETA {:.0f} s", done_, total_, failed_, rate, eta);
+    if (tty_) {
+      constexpr int width = 30;
+      const int filled = static_cast<int>(width * static_cast<double>(done_) / static_cast<double>(total_));
+      std::fprintf(stderr, "\r%s[%s%s] %s\033[K", prefix_.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                   std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), counts.c_str());
+    } else {
+      std::fprintf(stderr, "pickopt: progress: %s%s\n", prefix_.c_str(), counts.c_str());
+    }
+    std::fflush(stderr);
+  }
+  std::size_t total_, done_ = 0, failed_ = 0;
+  bool enabled_, tty_;
+  std::string prefix_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+void run_command(RunArgs a, Output& out) {
+  split_positionals(a);
+  for (const auto& o : a.overrides)
+    if (o.find('=') == std::string::npos)
+      throw InputError(option_where("overrides"), o, "unexpected argument for 'pickopt run' (one descriptor; further arguments are overrides)",
+                       "KEY=VALUE overrides, e.g. sweep.grid.alpha=[0.9,0.99]");
+  const auto d = descriptor_of(a);
   const auto plan = experiments::make_plan(d);
+  const Mpi& mpi = Mpi::instance();
   experiments::RunnerOptions o;
   o.out_dir = a.out_dir;
   o.threads = a.threads;
@@ -126,6 +197,15 @@ void run_command(const RunArgs& a, Output& out) {
   } else if (const auto s = slurm_shard()) {
     o.shard = s->index;
     o.shards = s->count;
+  }
+  if (mpi.size() > 1) {  // one sharding rule: rank r of K takes the runs whose index % K == r (of this shard's share)
+    if (o.shards > 1)
+      throw InputError(option_where("--shard"), a.shard_text.empty() ? "SLURM_ARRAY_TASK_*" : a.shard_text,
+                       "cannot shard an MPI run again", "either mpirun -np K or --shard i/N (or a SLURM array), not both");
+    if (a.out_dir.empty() && !a.dry_run)
+      throw InputError(option_where("--out"), "", "an MPI run needs --out DIR", "--out DIR on a file system every rank sees");
+    o.shard = static_cast<std::size_t>(mpi.rank());
+    o.shards = static_cast<std::size_t>(mpi.size());
   }
   if ((a.resume || a.retry_failed) && a.out_dir.empty())
     throw InputError(option_where(a.resume ? "--resume" : "--retry-failed"), "", "needs --out DIR", "--out DIR of the sweep to resume");
@@ -166,7 +246,39 @@ void run_command(const RunArgs& a, Output& out) {
   {
     InterruptGuard guard;
     o.cancel = &g_cancel;
-    res = experiments::run_sweep(plan, o);
+    const auto todo = experiments::select_runs(plan, o).to_execute().size();
+    ProgressDisplay progress(todo, !a.quiet, mpi.size() > 1 ? fmt::format("rank {}/{}: ", mpi.rank(), mpi.size()) : std::string());
+    o.on_row = [&progress](const json& row) { progress.row(row); };
+    if (mpi.size() > 1) {
+      // rank 0 freezes the plan before the others look at DIR; rows go to runs.s<rank>.jsonl; rank 0 writes runs.csv
+      // once every rank is done.
+      if (mpi.rank() == 0) {
+        std::error_code ec;
+        fs::create_directories(a.out_dir, ec);
+        experiments::write_plan_files(plan, o, todo);
+      }
+      mpi.barrier();
+      o.write_plan = false;
+      o.write_csv = false;
+    }
+    try {
+      res = experiments::run_sweep(plan, o);
+    } catch (const std::exception& e) {
+      if (mpi.size() <= 1) throw;
+      // the other ranks would wait at the barrier for this one: end them all
+      std::fprintf(stderr, "pickopt: error: rank %d of %d: %s\n", mpi.rank(), mpi.size(), printable(e.what(), 4096).c_str());
+      mpi.abort(dynamic_cast<const InputError*>(&e) ? 2 : 3);
+    }
+    progress.finish();
+    if (mpi.size() > 1) {
+      mpi.barrier();
+      if (mpi.rank() != 0) {
+        out.text.clear();
+        return;  // rank 0 prints the table of all ranks' rows
+      }
+      write_file_atomically((fs::path(a.out_dir) / "runs.csv").string(), experiments::rows_csv(experiments::read_rows(a.out_dir)),
+                            option_where("--out"));
+    }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& w : res.warnings) out.warn(w);
@@ -226,6 +338,10 @@ void add_run_command(CLI::App& app, Output& out) {
   static RunArgs a;
   sub->add_option("descriptor", a.file,
                   "experiment descriptor file, or a shipped one by name (embedded:zhang2024_table2); default: the embedded default");
+  sub->add_option("overrides", a.overrides,
+                  "KEY=VALUE overrides in the descriptor's own key paths, e.g. sweep.grid.alpha=[0.9,0.99] entries.SA.set.M=100 "
+                  "problem.generate.fruits=30 seed=2 (entries by label, index or solver; methods.LABEL.OPTION = entries.LABEL.set.OPTION)");
+  sub->add_flag("--quiet", a.quiet, "no progress display on stderr");
   add_directory_option(sub, "--out", a.out_dir,
                        "write resolved.yaml, plan.jsonl, meta.json, rows as they finish (runs*.jsonl) and runs.csv to this directory");
   add_integer_option(sub, "--threads", a.threads, 1u, 1024u, "worker threads");
@@ -234,7 +350,7 @@ void add_run_command(CLI::App& app, Output& out) {
                     "i/N", "");
   sub->add_flag("--resume", a.resume, "skip the runs that have an ok row in --out DIR (the descriptor must resolve as before)");
   sub->add_flag("--retry-failed", a.retry_failed, "with --resume: also rerun the runs whose rows are failed");
-  sub->add_flag("--dry-run", a.dry_run, "print the runs to do, rerun and skip, and run nothing");
+  sub->add_flag("--dry-run", a.dry_run, "print the runs to do, rerun and skip, and why, and run nothing");
   add_output_option(sub, "--rows", a.rows_out, "also write one JSON row per run to this file (JSON Lines)");
   add_format_option(sub, a.format);
   sub->callback([&out] { run_command(a, out); });
@@ -254,7 +370,7 @@ void add_merge_command(CLI::App& app, Output& out) {
 
 void add_report_command(CLI::App& app, Output& out) {
   auto* sub = app.add_subcommand("report", "summary tables of a run directory: min, mean, std, median, count, failed per group");
-  static std::string dir, group_by, format = "table", layout = "plain";
+  static std::string dir, group_by, metrics_text, format = "table", layout = "plain";
   sub->add_option("dir", dir, "output directory of pickopt run --out")->required();
   add_parsed_option(sub, "--group-by", [](const std::string& t) { group_by = t; },
                     "comma-separated row columns (Ts = options.Ts); default: entry and every swept column", "KEYS", "");
@@ -269,6 +385,9 @@ void add_report_command(CLI::App& app, Output& out) {
       throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang"}), "plain, zhang");
     layout = t;
   }, "zhang: Zhang et al. 2024 Tables 2-4 (min / mean / std of the cost, mean temperature steps executed)", "plain|zhang", "plain");
+  add_parsed_option(sub, "--metrics", [](const std::string& t) { metrics_text = t; },
+                    "comma-separated metric columns shown as mean ± std (default: the task's headline metrics; the sequence "
+                    "task's default is the cost table)", "COLUMNS", "");
   sub->callback([&out] {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw InputError(option_where("DIR"), dir, "not a directory", "an output directory of pickopt run --out");
@@ -287,11 +406,68 @@ void add_report_command(CLI::App& app, Output& out) {
     }
     const auto groups = experiments::summarize(rows, columns);
     const bool zhang = layout == "zhang";
+    std::vector<std::string> metrics;
+    for (const auto& m : split_trimmed(metrics_text, ','))
+      if (!m.empty()) metrics.push_back(m);
+    const std::string task = rows.front().value("task", "sequence");
+    if (metrics.empty() && task != "sequence" && !zhang) metrics = experiments::tasks().create(task)->headline_metrics();
+    if (!metrics.empty() && format != "json" && format != "csv") {
+      const auto available = experiments::metric_columns(rows);
+      for (const auto& m : metrics)
+        if (!metrics_text.empty() && std::find(available.begin(), available.end(), m) == available.end())
+          throw InputError(option_where("--metrics"), m, "no such metric column in the rows" + suggest(m, available), fmt::format("{}", fmt::join(available, ", ")));
+      const auto t = experiments::metrics_table(groups, columns, metrics);
+      out.text += format == "markdown" ? t.markdown() : format == "latex" ? t.latex() : t.str();
+      return;
+    }
     if (format == "json") out.json(experiments::groups_json(groups));
     else if (format == "csv") out.text += experiments::groups_csv(groups, columns);
     else if (format == "markdown") out.text += experiments::groups_table(groups, columns, zhang).markdown();
     else if (format == "latex") out.text += experiments::groups_table(groups, columns, zhang).latex();
     else out.text += experiments::groups_table(groups, columns, zhang).str();
+  });
+}
+
+void add_validate_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("validate", "check a descriptor (every problem at once, with file:line, key, value and what is allowed); run nothing");
+  static std::string file;
+  static std::vector<std::string> overrides;
+  static bool keys = false;
+  sub->add_option("descriptor", file, "experiment descriptor file or shipped name")->required();
+  sub->add_option("overrides", overrides, "KEY=VALUE overrides, as for pickopt run");
+  sub->add_flag("--keys", keys, "also list the task's scenario parameters and each entry's options (the keys sweeps may use)");
+  sub->callback([&out] {
+    const auto d = experiments::load_descriptor(file, overrides);
+    const auto plan = experiments::make_plan(d);
+    std::vector<std::size_t> all(plan.runs.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    std::vector<std::string> warnings;
+    const experiments::ProblemSet problems(plan, all, &warnings);  // files read, scenarios built, as a run would
+    for (const auto& w : warnings) out.warn(w);
+    out.line(fmt::format("{}: valid; experiment {}, task {}, {} entries, {} runs", d.source, d.name, d.task, d.entries.size(), plan.runs.size()));
+    if (!keys) return;
+    const auto& task = d.task_impl();
+    experiments::TextTable t({"key", "type / allowed", "default", "doc"});
+    for (const auto& p : task.scenario().params()) t.row({"problem." + p.key, p.allowed(), p.default_value, p.doc});
+    out.text += t.str();
+    for (const auto& e : d.entries) {
+      for (const auto& m : task.methods()) {
+        if (m.name != e.run.solver) continue;
+        out.line(fmt::format("entry {} ({} {}):", e.label, task.method_kind(), m.name));
+        experiments::TextTable o({"option", "allowed", "default", "doc"});
+        for (const auto& op : m.options) o.row({op.name, op.allowed, op.default_value, op.doc});
+        out.text += o.str();
+      }
+    }
+  });
+}
+
+void add_tasks_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("tasks", "list the experiment tasks a descriptor's `task:` may name");
+  sub->callback([&out] {
+    experiments::TextTable t({"task", "summary"});
+    for (const auto& info : experiments::tasks().list()) t.row({info.name, info.summary});
+    out.text += t.str();
   });
 }
 

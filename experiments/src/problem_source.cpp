@@ -26,7 +26,19 @@ void check_problem_spec(const ProblemSpec& spec) {
   if (spec.generate_n > 0) check_problem_size(spec.generate_n, spec.where.source);
 }
 
-SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings) {
+std::vector<Fruit> generate_fruits(const ProblemSpec& spec) {
+  const std::size_t n = spec.generate_n;
+  if (spec.shape == "disc") return generate_fruits_disc(n, spec.radius_m, spec.height_m, spec.scene_seed);
+  if (spec.shape == "rectangle") return generate_fruits_rectangle(n, spec.width_m, spec.depth_m, spec.height_m, spec.scene_seed);
+  if (spec.shape == "clusters")
+    return generate_fruits_clusters(n, spec.clusters, spec.radius_m, spec.cluster_radius_m, spec.height_m, spec.scene_seed);
+  if (spec.shape == "trellis")
+    return generate_fruits_trellis(n, spec.rows, spec.width_m, spec.distance_m, spec.height_m, spec.row_spacing_m, spec.jitter_m,
+                                   spec.scene_seed);
+  throw InputError(spec.where.source, spec.shape, "unknown generator shape", "disc, rectangle, clusters, trellis");
+}
+
+SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings, std::vector<Eigen::Vector3d>* positions) {
   check_problem_spec(spec);
   std::shared_ptr<const CostModel> model;
   std::vector<std::string> labels;
@@ -36,6 +48,8 @@ SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string
     model = inst.cost;
     labels = inst.labels;
     name = inst.name.empty() ? std::filesystem::path(spec.instance).stem().string() : inst.name;
+    if (positions)
+      for (const auto& c : inst.coords) positions->emplace_back(c.x(), c.y(), 0.0);
   } else {
     std::vector<Fruit> fruits;
     if (!spec.fruits.empty()) {
@@ -46,12 +60,13 @@ SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string
       }
       name = std::filesystem::path(spec.fruits).stem().string();
     } else {
-      fruits = generate_fruits_disc(spec.generate_n, spec.radius_m, spec.height_m, spec.scene_seed);
-      name = "disc" + std::to_string(spec.generate_n) + "-seed" + std::to_string(spec.scene_seed);
+      fruits = generate_fruits(spec);
+      name = spec.shape + std::to_string(spec.generate_n) + "-seed" + std::to_string(spec.scene_seed);
     }
     const int dims = spec.metric == "3d" ? 3 : 2;
     std::vector<Eigen::Vector3d> pts;
     for (const auto& f : fruits) {
+      if (positions) positions->push_back(f.position_m);
       pts.push_back(f.position_m);
       labels.push_back(f.id);
     }

@@ -245,8 +245,40 @@ TextTable groups_table(const std::vector<GroupSummary>& groups, const std::vecto
   return t;
 }
 
+TextTable metrics_table(const std::vector<GroupSummary>& groups, const std::vector<std::string>& group_columns,
+                        const std::vector<std::string>& metrics) {
+  std::vector<std::string> header;
+  for (const auto& c : group_columns) header.push_back(short_name(c));
+  header.insert(header.end(), {"runs", "failed"});
+  for (const auto& m : metrics) header.push_back(m + " (mean ± std)");
+  TextTable t(header);
+  for (const auto& g : groups) {
+    std::vector<std::string> row;
+    for (const auto& c : group_columns) row.push_back(g.key.contains(c) ? cell_text(g.key[c]) : "");
+    row.push_back(std::to_string(g.count));
+    row.push_back(std::to_string(g.failed));
+    for (const auto& m : metrics) {
+      const auto it = g.metrics.find(m);
+      if (it == g.metrics.end() || it->second.count == 0) {
+        row.push_back("");
+        continue;
+      }
+      const double mag = std::max(std::abs(it->second.mean), it->second.std);
+      const int digits = mag >= 100 ? 1 : mag >= 1 ? 3 : mag >= 0.01 ? 4 : 6;
+      row.push_back(fixed(it->second.mean, digits) + " ± " + fixed(it->second.std, digits));
+    }
+    t.row(row);
+  }
+  return t;
+}
+
 std::string sweep_table(const RunPlan& plan, const std::vector<json>& rows) {
   const ExperimentDescriptor& d = plan.descriptor;
+  if (d.task != "sequence") {  // the cost table below is the sequencing one; other tasks show their headline metrics
+    const auto columns = default_group_columns(rows);
+    std::string text = "experiment " + d.name + " (task " + d.task + ")" + (d.description.empty() ? "" : ": " + d.description) + "\n";
+    return text + metrics_table(summarize(rows, columns), columns, d.task_impl().headline_metrics()).str();
+  }
   // Zhang et al. 2024 Tables 2-4 report SA's "cooling iteration times"; we show what we measure under our own
   // names: the temperature steps executed and the step at which the best was found (not the paper's column).
   struct Line {

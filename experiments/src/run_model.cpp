@@ -5,6 +5,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <set>
@@ -13,7 +14,7 @@
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/yaml_input.hpp"
-#include "pickopt/solvers/solver.hpp"
+#include "pickopt/experiments/task.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -22,10 +23,10 @@ using nlohmann::json;
 
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
-const OptionInfo& option_info(const solvers::SolverInfo& info, const std::string& key) {
+const OptionInfo& option_info(const MethodInfo& info, const std::string& key) {
   for (const auto& o : info.options)
     if (o.name == key) return o;
-  throw InputError({"option", 0, key}, key, "unknown option of solver '" + info.name + "'");
+  throw InputError({"option", 0, key}, key, "unknown option of '" + info.name + "'");
 }
 
 // An option's value as typed JSON: reals as numbers (non-finite ones as "inf"/"-inf"), integers, booleans, choices.
@@ -46,22 +47,6 @@ std::string option_text(const json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   return format_number(v.get<double>());
-}
-
-json scenario_json(const ProblemSpec& s) {
-  json j = json::object();
-  if (s.generate_n > 0) {
-    j["generate"] = {{"fruits", s.generate_n}, {"radius_m", s.radius_m}, {"height_m", s.height_m}, {"seed", s.scene_seed}};
-    j["metric"] = s.metric;
-  } else if (!s.fruits.empty()) {
-    j["fruits"] = s.fruits;
-    j["metric"] = s.metric;
-  } else {
-    j["instance"] = s.instance;
-  }
-  if (!s.start.empty()) j["start"] = s.start;
-  j["end"] = s.end;
-  return j;
 }
 
 json scenario_value(const json& scenario, const std::string& key) {  // "problem.generate.fruits" -> its value
@@ -153,32 +138,44 @@ std::string hex64(std::uint64_t v) {
 }
 
 RunPlan make_plan(const ExperimentDescriptor& d) {
-  const auto& registry = solvers::SolverRegistry::builtin();
+  const Task& task = d.task_impl();
+  const ScenarioSchema& schema = task.scenario();
+  const std::string method_key = task.method_key();
+  const auto methods = task.methods();
   RunPlan plan;
   plan.descriptor = d;
   json entries = json::array();
   std::unordered_map<std::uint64_t, int> line_of_id;  // a repeated sweep point gives a repeated run id: refused
+  ErrorCollector errors;
   for (std::size_t ei = 0; ei < d.entries.size(); ++ei) {
     const ExperimentEntry& e = d.entries[ei];
-    const auto& info = registry.info(e.run.solver);
+    const auto mit = std::find_if(methods.begin(), methods.end(), [&](const MethodInfo& m) { return m.name == e.run.solver; });
+    if (mit == methods.end()) throw std::logic_error("make_plan: entry method not of the task: " + e.run.solver);
+    const MethodInfo& info = *mit;
     json base_options = json::object();
     for (const auto& o : info.options) base_options[o.name] = typed_option(o, o.default_value, {"option", 0, o.name});
     for (const auto& s : e.run.settings) base_options[s.key] = typed_option(option_info(info, s.key), s.value, s.where);
     json points = json::array();
     for (std::size_t pi = 0; pi < e.points.size(); ++pi) {
       const SweepPoint& point = e.points[pi];
-      ProblemSpec spec = d.problem;
+      Scenario scenario = d.scenario;
       Settings settings = e.run.settings;
-      for (const auto& v : point) {
-        if (v.key.rfind("problem.", 0) == 0) {
-          set_scenario_value(spec, v.key, v.value, v.where, d.base_dir);
-        } else {
-          std::erase_if(settings, [&](const Setting& s) { return s.key == v.key; });
-          settings.push_back({v.key, v.value, v.where});
+      const InputError::Where here = point.empty() ? e.where : point.front().where;
+      const bool ok = errors.check([&] {
+        bool scenario_changed = false;
+        for (const auto& v : point) {
+          if (v.key.rfind("problem.", 0) == 0) {
+            schema.set(scenario, v.key.substr(8), v.value, v.where);
+            scenario_changed = true;
+          } else {
+            std::erase_if(settings, [&](const Setting& s) { return s.key == v.key; });
+            settings.push_back({v.key, v.value, v.where});
+          }
         }
-      }
-      check_problem_spec(spec);
-      check_solver_settings(e.run.solver, settings, point.empty() ? e.where : point.front().where);
+        if (scenario_changed) schema.resolve(scenario);
+        task.check_method(e.run.solver, settings, here);
+      });
+      if (!ok) continue;
       json options = base_options;
       for (const auto& s : settings) options[s.key] = typed_option(option_info(info, s.key), s.value, s.where);
       Settings effective;
@@ -188,10 +185,10 @@ RunPlan make_plan(const ExperimentDescriptor& d) {
           if (s.key == it.key()) w = s.where;
         effective.push_back({it.key(), option_text(it.value()), w});
       }
-      const json scenario = scenario_json(spec);
+      const json scenario_j = schema.to_json(scenario);
       json point_json = json::object();
       for (const auto& v : point)
-        point_json[v.key] = v.key.rfind("problem.", 0) == 0 ? scenario_value(scenario, v.key) : options[v.key];
+        point_json[v.key] = v.key.rfind("problem.", 0) == 0 ? scenario_value(scenario_j, v.key) : options[v.key];
       points.push_back(point_json);
       for (std::size_t r = 0; r < e.run.runs; ++r) {
         PlannedRun run;
@@ -199,51 +196,58 @@ RunPlan make_plan(const ExperimentDescriptor& d) {
         run.entry = ei;
         run.point = pi;
         run.repetition = r;
-        run.problem = spec;
+        run.scenario = scenario;
         run.settings = effective;
-        run.config = {{"task", "sequence"},
+        run.config = {{"task", d.task},
                       {"experiment", d.name},
                       {"entry", e.label},
-                      {"solver", e.run.solver},
+                      {method_key, e.run.solver},
                       {"options", options},
-                      {"problem", scenario},
-                      {"budget", {{"max_evaluations", e.run.budget.max_evaluations}, {"max_time_s", e.run.budget.max_time_s}}},
-                      {"bound", e.run.bound},
+                      {"problem", scenario_j},
                       {"repetition", r},
                       {"master_seed", e.run.seed}};
+        if (d.task == "sequence") {  // the solver budget and the bound belong to sequencing runs
+          run.config["budget"] = {{"max_evaluations", e.run.budget.max_evaluations}, {"max_time_s", e.run.budget.max_time_s}};
+          run.config["bound"] = e.run.bound;
+        }
         run.stream = fnv1a64(dump(run.config));
         run.id = hex64(run.stream);
-        const InputError::Where here = point.empty() ? e.where : point.front().where;
-        if (const auto it = line_of_id.find(run.stream); it != line_of_id.end())
-          throw InputError(here, e.label, "this sweep point repeats a run already planned (line " + std::to_string(it->second) + ")",
-                           "distinct sweep points (use repetitions for repeated runs)");
+        if (const auto it = line_of_id.find(run.stream); it != line_of_id.end()) {
+          errors.check([&] {
+            throw InputError(here, e.label, "this sweep point repeats a run already planned (line " + std::to_string(it->second) + ")",
+                             "distinct sweep points (use repetitions for repeated runs)");
+          });
+          break;
+        }
         line_of_id.emplace(run.stream, here.line);
         plan.runs.push_back(std::move(run));
       }
     }
-    entries.push_back({{"label", e.label},
-                       {"solver", e.run.solver},
-                       {"bound", e.run.bound},
-                       {"repetitions", e.run.runs},
-                       {"options", base_options},
-                       {"points", points}});
+    json entry_j = {{"label", e.label}, {method_key, e.run.solver}, {"repetitions", e.run.runs}, {"options", base_options}, {"points", points}};
+    if (d.task == "sequence") entry_j["bound"] = e.run.bound;
+    entries.push_back(entry_j);
   }
-  const auto& b = d.entries.front().run.budget;
+  errors.throw_if_any();
   plan.resolved = {{"experiment", d.name},
                    {"description", d.description},
-                   {"task", "sequence"},
+                   {"task", d.task},
                    {"master_seed", d.entries.front().run.seed},
                    {"reference", d.reference},
-                   {"budget", {{"max_evaluations", b.max_evaluations}, {"max_time_s", b.max_time_s}}},
-                   {"problem", scenario_json(d.problem)},
+                   {"problem", schema.to_json(d.scenario)},
+                   {"outputs", {{"trace", d.trace}, {"route", d.route}}},
                    {"entries", entries},
                    {"runs", plan.runs.size()}};
+  if (d.task == "sequence") {
+    const auto& b = d.entries.front().run.budget;
+    plan.resolved["budget"] = {{"max_evaluations", b.max_evaluations}, {"max_time_s", b.max_time_s}};
+  }
   return plan;
 }
 
 json config_columns(const json& config) {
   json row = json::object();
-  for (const char* k : {"task", "experiment", "entry", "solver", "repetition"}) row[k] = config.at(k);
+  for (const char* k : {"task", "experiment", "entry", "solver", "method", "repetition"})
+    if (config.contains(k)) row[k] = config.at(k);
   for (auto it = config.at("options").begin(); it != config.at("options").end(); ++it) row["options." + it.key()] = it.value();
   std::map<std::string, std::string> flat;
   std::function<void(const json&, const std::string&)> walk = [&](const json& j, const std::string& prefix) {

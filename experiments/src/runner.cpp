@@ -23,8 +23,7 @@
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/text_io.hpp"
-#include "pickopt/solvers/bounds.hpp"
-#include "pickopt/solvers/solver.hpp"
+#include "pickopt/experiments/descriptor.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -58,7 +57,7 @@ std::string host_name() {
 std::string file_in(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
 
 std::string row_file_name(const RunnerOptions& o, unsigned worker) {
-  std::string name = "runs";
+  std::string name = "runs" + o.row_file_tag;
   if (o.shards > 1) name += ".s" + std::to_string(o.shard);
   if (o.threads > 1) name += ".w" + std::to_string(worker);
   return name + ".jsonl";
@@ -199,72 +198,50 @@ std::string csv_cell(const json& v) {
 // ---- problems and single runs ----------------------------------------------------------------------------
 
 ProblemSet::ProblemSet(const RunPlan& plan, const std::vector<std::size_t>& run_indices, std::vector<std::string>* warnings) {
-  const auto& registry = solvers::SolverRegistry::builtin();
+  const Task& task = plan.descriptor.task_impl();
+  ErrorCollector errors;
+  std::set<std::string> failed;  // a scenario that cannot be built is reported once
+  std::set<std::pair<std::string, std::string>> checked;
   for (std::size_t i : run_indices) {
     const PlannedRun& run = plan.runs.at(i);
     const std::string key = dump(run.config["problem"]);
-    auto it = problems_.find(key);
-    if (it == problems_.end()) it = problems_.emplace(key, build_problem(run.problem, warnings)).first;
-    const auto& entry = plan.descriptor.entries.at(run.entry);
-    if (!registry.info(entry.run.solver).capabilities.asymmetric && !it->second.symmetric) {
-      InputError::Where w = entry.where;
-      w.key = "entries[" + std::to_string(run.entry) + "].solver";
-      throw InputError(w, entry.run.solver, "this solver accepts only symmetric costs and problem " + it->second.name + " is asymmetric",
-                       "a solver that accepts asymmetric costs: see `pickopt solvers`");
+    if (failed.count(key)) continue;
+    auto it = prepared_.find(key);
+    if (it == prepared_.end()) {
+      std::shared_ptr<const Prepared> p;
+      if (!errors.check([&] { p = task.prepare(run.scenario, warnings); })) {
+        failed.insert(key);
+        continue;
+      }
+      it = prepared_.emplace(key, std::move(p)).first;
     }
+    const auto& entry = plan.descriptor.entries.at(run.entry);
+    if (!checked.insert({key, entry.label}).second) continue;
+    InputError::Where w = entry.where;
+    w.key = "entries[" + std::to_string(run.entry) + "]." + task.method_key();
+    errors.check([&] { task.check_run(*it->second, entry.run.solver, w); });
   }
+  errors.throw_if_any();
 }
 
-const SequencingProblem& ProblemSet::of(const PlannedRun& run) const { return problems_.at(dump(run.config["problem"])); }
+const Prepared& ProblemSet::of(const PlannedRun& run) const { return *prepared_.at(dump(run.config["problem"])); }
 
-std::optional<json> execute_run(const PlannedRun& run, const SequencingProblem& problem, const std::atomic<bool>* cancel) {
+std::optional<json> execute_run(const RunPlan& plan, const PlannedRun& run, const Prepared& prepared, const std::atomic<bool>* cancel) {
   const json& c = run.config;
   json row = config_columns(c);
   row["run_id"] = run.id;
   row["seed"] = c["master_seed"];
-  row["instance"] = problem.name;
-  row["n"] = problem.n;
-  solvers::Budget budget;
-  budget.max_evaluations = c["budget"]["max_evaluations"].get<std::uint64_t>();
-  budget.max_time_s = c["budget"]["max_time_s"].get<double>();
-  budget.cancel = cancel;
-  auto failed = [&](const std::string& message) {
-    row["status"] = "failed";
-    row["message"] = message;
-    return row;
-  };
+  const RunRequest request{c, run.settings, c["master_seed"].get<std::uint64_t>(), run.stream, cancel, plan.descriptor.trace, plan.descriptor.route};
   try {
-    const solvers::SolverResult res = solvers::run_solver(solvers::SolverRegistry::builtin(), c["solver"].get<std::string>(), run.settings,
-                                                         problem, budget, c["master_seed"].get<std::uint64_t>(), run.stream);
-    if (res.termination == solvers::Termination::Cancelled) return std::nullopt;
-    if (res.termination == solvers::Termination::Failed) return failed(res.message);
-    row["status"] = "ok";
-    row["cost"] = res.cost;
-    row["runtime_s"] = res.runtime_s;
-    row["evaluations"] = res.evaluations;
-    row["termination"] = solvers::to_string(res.termination);
-    if (!res.message.empty()) row["message"] = res.message;
-    double lb = res.lower_bound;
-    bool proven = res.proven_optimal;
-    if (c["bound"].get<bool>()) {
-      std::string method;
-      const double b = solvers::lower_bound(problem, budget, &method);
-      if (cancel && cancel->load()) return std::nullopt;
-      if (b > lb) {
-        lb = b;
-        row["bound_method"] = method;
-      }
-    }
-    if (std::isfinite(lb)) {
-      row["lower_bound"] = lb;
-      proven = proven || res.cost <= lb + 1e-9 * std::max(1.0, std::abs(res.cost));
-    }
-    row["proven_optimal"] = proven;
-    for (const auto& [k, v] : res.metrics) row["metrics." + k] = v;
+    const auto fields = plan.descriptor.task_impl().execute(prepared, request);
+    if (!fields) return std::nullopt;
+    row.update(*fields);
     return row;
   } catch (const std::exception& e) {  // the run's own refusal (e.g. held-karp's size limit) or a bug: a failed row
     if (cancel && cancel->load()) return std::nullopt;
-    return failed(e.what());
+    row["status"] = "failed";
+    row["message"] = e.what();
+    return row;
   }
 }
 
@@ -320,6 +297,32 @@ RunSelection select_runs(const RunPlan& plan, const RunnerOptions& o) {
   return sel;
 }
 
+void write_plan_files(const RunPlan& plan, const RunnerOptions& o, std::size_t to_run) {
+  const std::string& dir = o.out_dir;
+  const InputError::Where where{"command line", 0, "--out"};
+  write_file_atomically(file_in(dir, "resolved.yaml"),
+                        json_to_yaml(plan.resolved, "pickopt run: the resolved experiment '" + plan.descriptor.name +
+                                                        "' (" + plan.descriptor.source + ").\n--resume refuses a descriptor that resolves differently."),
+                        where);
+  write_file_atomically(file_in(dir, "plan.jsonl"), plan_jsonl(plan), where);
+  json session{{"start_time", utc_now()}, {"threads", o.threads}, {"shard", std::to_string(o.shard) + "/" + std::to_string(o.shards)},
+               {"host", host_name()}, {"to_run", to_run}};
+  json meta;
+  const std::string meta_path = file_in(dir, "meta.json");
+  if (o.resume && fs::exists(meta_path)) {
+    meta = json::parse(read_text_file(meta_path, "run metadata", "a meta.json written by pickopt run"), nullptr, false);
+    if (!meta.is_object()) meta = json::object();
+    meta["resumed"].push_back(session);
+  } else {
+    meta = build_info();
+    meta.update(session);
+    meta["descriptor"] = o.descriptor.empty() ? plan.descriptor.source : o.descriptor;
+    meta["experiment"] = plan.descriptor.name;
+    meta["runs_in_plan"] = plan.runs.size();
+  }
+  write_file_atomically(meta_path, meta.dump(2) + "\n", where);
+}
+
 SweepOutcome run_sweep(const RunPlan& plan, const RunnerOptions& o) {
   if (o.threads == 0 || o.shards == 0 || o.shard >= o.shards) throw InputError({"command line", 0, "--threads/--shard"}, "", "bad runner options");
   const std::string& dir = o.out_dir;
@@ -332,33 +335,11 @@ SweepOutcome run_sweep(const RunPlan& plan, const RunnerOptions& o) {
   out.selection = select_runs(plan, o);
   const std::vector<std::size_t> todo = out.selection.to_execute();
   const ProblemSet problems(plan, todo, &out.warnings);  // every scenario checked before any run
-  if (!dir.empty()) {  // the frozen plan, before anything runs
-    const InputError::Where where{"command line", 0, "--out"};
-    write_file_atomically(file_in(dir, "resolved.yaml"),
-                          json_to_yaml(plan.resolved, "pickopt run: the resolved experiment '" + plan.descriptor.name +
-                                                          "' (" + plan.descriptor.source + ").\n--resume refuses a descriptor that resolves differently."),
-                          where);
-    write_file_atomically(file_in(dir, "plan.jsonl"), plan_jsonl(plan), where);
-    json session{{"start_time", utc_now()}, {"threads", o.threads}, {"shard", std::to_string(o.shard) + "/" + std::to_string(o.shards)},
-                 {"host", host_name()}, {"to_run", todo.size()}};
-    json meta;
-    const std::string meta_path = file_in(dir, "meta.json");
-    if (o.resume && fs::exists(meta_path)) {
-      meta = json::parse(read_text_file(meta_path, "run metadata", "a meta.json written by pickopt run"), nullptr, false);
-      if (!meta.is_object()) meta = json::object();
-      meta["resumed"].push_back(session);
-    } else {
-      meta = build_info();
-      meta.update(session);
-      meta["descriptor"] = o.descriptor.empty() ? plan.descriptor.source : o.descriptor;
-      meta["experiment"] = plan.descriptor.name;
-      meta["runs_in_plan"] = plan.runs.size();
-    }
-    write_file_atomically(meta_path, meta.dump(2) + "\n", where);
-  }
+  if (!dir.empty() && o.write_plan) write_plan_files(plan, o, todo.size());  // the frozen plan, before anything runs
   std::vector<std::optional<json>> results(todo.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
+  std::mutex progress_mutex;
   const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(o.threads, std::max<std::size_t>(todo.size(), 1)));
   std::vector<std::exception_ptr> errors(workers);
   auto work = [&](unsigned k) {
@@ -369,9 +350,13 @@ SweepOutcome run_sweep(const RunPlan& plan, const RunnerOptions& o) {
         const std::size_t slot = next.fetch_add(1);
         if (slot >= todo.size()) break;
         const PlannedRun& run = plan.runs[todo[slot]];
-        auto row = execute_run(run, problems.of(run), o.cancel);
+        auto row = execute_run(plan, run, problems.of(run), o.cancel);
         if (!row) break;  // cancelled midway: abandoned, no row
         if (writer) writer->append(*row);
+        if (o.on_row) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          o.on_row(*row);
+        }
         results[slot] = std::move(row);
       }
     } catch (...) {
@@ -398,7 +383,7 @@ SweepOutcome run_sweep(const RunPlan& plan, const RunnerOptions& o) {
     out.rows.push_back(std::move(*r));
   }
   out.cancelled = o.cancel && o.cancel->load();
-  if (!dir.empty()) write_file_atomically(file_in(dir, "runs.csv"), rows_csv(read_rows(dir)), {"command line", 0, "--out"});
+  if (!dir.empty() && o.write_csv) write_file_atomically(file_in(dir, "runs.csv"), rows_csv(read_rows(dir)), {"command line", 0, "--out"});
   return out;
 }
 
@@ -465,7 +450,7 @@ std::size_t merge_outputs(const std::vector<std::string>& dirs, const std::strin
 }
 
 std::string rows_csv(const std::vector<json>& rows) {
-  const std::vector<std::string> lead{"run_id", "status", "message", "seed", "task", "experiment", "entry", "solver", "repetition"};
+  const std::vector<std::string> lead{"run_id", "status", "message", "seed", "task", "experiment", "entry", "solver", "method", "repetition"};
   std::set<std::string> rest;
   std::set<std::string> present;
   for (const auto& r : rows)

@@ -252,5 +252,71 @@ TEST_F(CliRunTest, DefaultCommandStillPrintsItsTable) {
   EXPECT_EQ(json::parse(shipped.out)["planned"], 240);
 }
 
+
+// The one sharding rule for MPI ranks: `mpirun -np 2 pickopt run` gives the rows of a one-process run (issue 9).
+TEST_F(CliRunTest, TwoMpiRanksGiveTheRowsOfOneProcess) {
+#ifndef PICKOPT_TEST_HAVE_MPI
+  GTEST_SKIP() << "pickopt was built without MPI (libopenmpi-dev not found by CMake)";
+#else
+  const auto d = small_descriptor();
+  ASSERT_EQ(run_pickopt({"run", d, "--out", path("one")}).exit_code, 0);
+  const std::string cmd = std::string(PICKOPT_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2 '" + PICKOPT_EXE_PATH + "' run '" + d +
+                          "' --out '" + path("mpi") + "' --format json > '" + path("mpi.out") + "' 2> '" + path("mpi.err") + "'";
+  const int status = std::system(cmd.c_str());
+  std::ifstream err_in(path("mpi.err"));
+  const std::string err((std::istreambuf_iterator<char>(err_in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << err;
+  const auto one = rows_by_id(path("one"));
+  EXPECT_EQ(rows_by_id(path("mpi")), one);  // rank files runs.s0.jsonl and runs.s1.jsonl, no duplicates
+  EXPECT_TRUE(std::filesystem::exists(path("mpi") + "/runs.s1.jsonl"));
+  EXPECT_EQ(test::csv_rows(path("mpi") + "/runs.csv").size(), 15u);
+  std::ifstream out_in(path("mpi.out"));
+  const json printed = json::parse(out_in);  // rank 0 alone prints
+  EXPECT_EQ(printed["rows"].size(), 15u);
+  EXPECT_EQ(report(path("mpi")), report(path("one")));
+#endif
+}
+
+TEST_F(CliRunTest, OverridesUseTheDescriptorsOwnKeyPaths) {
+  const auto d = small_descriptor();
+  const auto r = run_pickopt({"run", d, "sweep.grid.Ts=[5,6]", "entries.SA.sweep.grid.Ts=[7]", "methods.SA.M=11", "seed=9", "--dry-run",
+                              "--format", "json"});
+  ASSERT_EQ(r.exit_code, 2) << r.err;  // the top-level sweep and the entry's both sweep Ts; random has no Ts either
+  EXPECT_THAT(r.err, HasSubstr("2 problems"));
+  const auto ok = run_pickopt({"run", d, "entries.SA.sweep.grid.Ts=[7,8]", "methods.SA.M=11", "seed=9", "--out", path("o"), "--format", "json"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto rows = jsonl(path("o") + "/runs.jsonl");
+  ASSERT_EQ(rows.size(), 2u * 4u + 3u);
+  EXPECT_EQ(rows[0]["options.M"], 11);
+  EXPECT_EQ(rows[0]["options.Ts"], 7.0);
+  EXPECT_EQ(rows[0]["seed"], 9);
+  const auto bad = run_pickopt({"run", d, "entries.nope.set.M=1", "--dry-run"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("override 'entries.nope.set.M=1'"));
+  EXPECT_THAT(bad.err, HasSubstr("no such list element"));
+  // overrides of the embedded default without a file
+  const auto def = run_pickopt({"run", "problem.generate.fruits=7", "--format", "json"});
+  ASSERT_EQ(def.exit_code, 0) << def.err;
+  EXPECT_EQ(json::parse(def.out)["n"], 7);
+}
+
+TEST_F(CliRunTest, ValidateReportsEveryProblemAtOnce) {
+  const auto d = write("bad.yaml",
+                       "name: bad\nproblem:\n  generate: {fruits: 0, shape: disk}\nentries:\n"
+                       "  - {solver: sa, set: {alpha: 2}}\n  - {solver: nearst}\n");
+  const auto r = run_pickopt({"validate", d});
+  EXPECT_EQ(r.exit_code, 2);
+  for (const char* part : {"4 problems", "bad.yaml:3: key 'problem.generate.fruits'", "did you mean 'disc'", "bad.yaml:5: key 'entries[0].set.alpha'",
+                           "bad.yaml:6: key 'entries[1].solver'", "did you mean 'nearest'"})
+    EXPECT_THAT(r.err, HasSubstr(part)) << r.err;
+  const auto good = run_pickopt({"validate", small_descriptor(), "--keys"});
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_THAT(good.out, HasSubstr("valid; experiment small, task sequence, 2 entries, 15 runs"));
+  EXPECT_THAT(good.out, HasSubstr("problem.generate.shape"));
+  EXPECT_THAT(good.out, HasSubstr("entry SA (solver sa)"));
+  const auto tasks = run_pickopt({"tasks"});
+  for (const char* t : {"sequence", "calibrate", "handeye", "workspace"}) EXPECT_THAT(tasks.out, HasSubstr(t));
+}
+
 }  // namespace
 }  // namespace pickopt

@@ -40,11 +40,11 @@ TEST(DescriptorHardening, EveryBadValueIsAClearErrorAtItsLine) {
       {"name: t\nproblem:\n  generate: {fruits: 6}\n  metric: 4d\n" + entries, 4, "problem.metric", "unknown metric"},
       {"name: t\nproblem:\n  generate: {fruits: 6}\n  end: 99\n" + entries, 4, "problem.end", "no node with this id"},
       {"name: t\nproblem:\n  generate: {fruits: 6}\n  start: 0\n" + entries, 4, "problem.start", "no node with this id"},
-      {"name: t\nproblem:\n  generate: {fruits: 6}\n  fruits: f.csv\n" + entries, 3, "problem.instance/fruits/generate",
+      {"name: t\nproblem:\n  generate: {fruits: 6}\n  fruits: f.csv\n" + entries, 3, "problem.generate.fruits",
        "exactly one problem source"},
       {"name: t\nproblem:\n  generate: {fruits: 2000000}\n" + entries, 3, "problem.generate.fruits", "out of range"},
       {"name: t\nproblem:\n  generate: {fruits: 100000000000}\n" + entries, 3, "problem.generate.fruits", "out of range"},
-      {"name: t\nproblem:\n  generate: {fruits: 6, radius_m: 0}\n" + entries, 3, "problem.generate.radius_m", "must be positive"},
+      {"name: t\nproblem:\n  generate: {fruits: 6, radius_m: 0}\n" + entries, 3, "problem.generate.radius_m", "out of range"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.text);

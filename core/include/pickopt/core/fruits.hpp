@@ -36,6 +36,23 @@ std::vector<std::string> fruit_ids(const std::vector<Fruit>& fruits);
 /// (Zhang et al. 2024 section 4.1: picking plane 0.6 m above the vehicle, disc radius 0.8 m). Ids "1".."n".
 std::vector<Fruit> generate_fruits_disc(std::size_t n, double radius_m, double height_m, std::uint64_t seed);
 
+/// n fruits uniform in the horizontal rectangle centred on the base axis, |x| <= depth_m / 2 (along the
+/// vehicle's forward axis) and |y| <= width_m / 2, at height_m. Ids "1".."n".
+std::vector<Fruit> generate_fruits_rectangle(std::size_t n, double width_m, double depth_m, double height_m, std::uint64_t seed);
+
+/// n fruits in `clusters` bunches (a canopy's fruit is clumped): cluster centres uniform by area in the disc of
+/// radius_m at height_m, each fruit assigned round-robin to a centre and offset uniformly inside a ball of
+/// cluster_radius_m around it. Ids "1".."n".
+std::vector<Fruit> generate_fruits_clusters(std::size_t n, std::size_t clusters, double radius_m, double cluster_radius_m,
+                                            double height_m, std::uint64_t seed);
+
+/// n fruits on a trellis wall (fruiting-wall orchards: apples on wires): a vertical plane at x = distance_m in front
+/// of the base, `rows` wires at heights height_m + k row_spacing_m (k = 0..rows-1), fruit uniform along y in
+/// [-width_m / 2, width_m / 2] on the wire of fruit index mod rows, then jittered uniformly by up to jitter_m in x
+/// and z. Use the 3-d metric: in 2-d (x, y) all rows collapse onto one line.
+std::vector<Fruit> generate_fruits_trellis(std::size_t n, std::size_t rows, double width_m, double distance_m, double height_m,
+                                           double row_spacing_m, double jitter_m, std::uint64_t seed);
+
 /// Euclidean distances in 2-D (x, y: Zhang ignores z) or 3-D, in metres. InputError for `dimensions` other
 /// than 2 or 3 or a non-finite point.
 class EuclideanCost final : public CostModel {

@@ -4,7 +4,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/fruits.hpp"
 #include "pickopt/core/sequencing.hpp"
 
 namespace pickopt::experiments {
@@ -21,9 +24,18 @@ struct ProblemWhere {
 struct ProblemSpec {
   std::string instance;         ///< TSPLIB .tsp path (or empty)
   std::string fruits;           ///< fruit CSV path (or empty)
-  std::size_t generate_n = 0;   ///< generated disc fruit set when > 0 (Zhang setting)
-  double radius_m = 0.8;
-  double height_m = 0.6;
+  std::size_t generate_n = 0;   ///< generated fruit set when > 0 (core/fruits.hpp generators)
+  std::string shape = "disc";   ///< disc (Zhang setting) | rectangle | clusters | trellis
+  double radius_m = 0.8;        ///< disc, clusters: radius of the disc
+  double height_m = 0.6;        ///< picking plane (trellis: lowest wire)
+  double width_m = 1.2;         ///< rectangle, trellis: extent along y
+  double depth_m = 0.8;         ///< rectangle: extent along x
+  std::size_t clusters = 5;     ///< clusters: number of bunches
+  double cluster_radius_m = 0.08;
+  std::size_t rows = 3;         ///< trellis: wires
+  double row_spacing_m = 0.25;
+  double distance_m = 0.6;      ///< trellis: the wall's distance along x
+  double jitter_m = 0.02;
   std::uint64_t scene_seed = 2024;
   std::string metric = "2d";    ///< fruits: "2d" (Zhang ignores z) or "3d"
   std::string start;            ///< node id (TSPLIB 1-based id or fruit id); empty = any
@@ -38,6 +50,12 @@ void check_problem_spec(const ProblemSpec& spec);
 /// Build the problem; errors name the spec's locations (options or descriptor lines) or the file.
 /// Plausibility warnings of the readers (e.g. fruit coordinates that look like millimetres) are appended to
 /// `warnings` when given.
-SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings = nullptr);
+/// `positions`, when given, receives the nodes' coordinates in metres (fruit sets; TSPLIB coordinates as given with
+/// z = 0; empty for an instance without coordinates).
+SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings = nullptr,
+                                std::vector<Eigen::Vector3d>* positions = nullptr);
+
+/// The generated fruit set of a spec with generate_n > 0 (its shape and parameters).
+std::vector<Fruit> generate_fruits(const ProblemSpec& spec);
 
 }  // namespace pickopt::experiments

@@ -47,6 +47,11 @@ std::string groups_csv(const std::vector<GroupSummary>& groups, const std::vecto
 /// of the best, mean time) under names that say what they are.
 TextTable groups_table(const std::vector<GroupSummary>& groups, const std::vector<std::string>& group_columns, bool zhang = false);
 
+/// One "mean ± std" column per metric (rows lacking a metric leave its cell empty), for tasks whose rows have
+/// no single cost (calibrate, handeye, workspace) or for --metrics.
+TextTable metrics_table(const std::vector<GroupSummary>& groups, const std::vector<std::string>& group_columns,
+                        const std::vector<std::string>& metrics);
+
 /// The table `pickopt run` prints without --out (and `pickopt` with no arguments): one line per entry and sweep
 /// point, min / mean / std, mean time, SA temperature steps, gaps to the reference entry's best, proven.
 std::string sweep_table(const RunPlan& plan, const std::vector<nlohmann::json>& rows);

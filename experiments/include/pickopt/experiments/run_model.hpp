@@ -24,7 +24,7 @@ struct PlannedRun {
   std::size_t entry = 0;     ///< index into the descriptor's entries
   std::size_t point = 0;     ///< index into the entry's sweep points
   std::size_t repetition = 0;
-  ProblemSpec problem;       ///< the scenario, with the descriptor's locations for errors
+  Scenario scenario;         ///< the resolved scenario, with the descriptor's locations for errors
   Settings settings;         ///< effective options (every option of the solver), with their locations
 };
 
@@ -39,12 +39,12 @@ std::uint64_t fnv1a64(std::string_view bytes);
 /// 16 lower-case hex digits.
 std::string hex64(std::uint64_t v);
 
-/// Expand and validate a descriptor: every swept value is checked (solver options with their ranges and
-/// cross-field rules, scenario parameters) with its file:line, before anything runs. Problems are not built here
-/// (see ProblemSet in runner.hpp).
+/// Expand and validate a descriptor: every swept value is checked (method options with their ranges and
+/// cross-field rules, scenario parameters) with its file:line, before anything runs, and every problem found is
+/// reported (InputErrors). Scenarios are not built here (see ProblemSet in runner.hpp).
 RunPlan make_plan(const ExperimentDescriptor& d);
 
-/// The resolved configuration as flat row columns: task, experiment, entry, solver, repetition, options.<name>,
+/// The resolved configuration as flat row columns: task, experiment, entry, solver|method, repetition, options.<name>,
 /// problem.<path> (e.g. problem.generate.fruits).
 nlohmann::json config_columns(const nlohmann::json& config);
 

@@ -6,6 +6,7 @@
 // abandons the runs it interrupts and keeps every finished row. Rows are identical (runtime_s aside) for any
 // thread count or sharding: a run depends only on its resolved configuration.
 #include <atomic>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,23 +15,24 @@
 
 #include "pickopt/core/sequencing.hpp"
 #include "pickopt/experiments/run_model.hpp"
+#include "pickopt/experiments/task.hpp"
 
 namespace pickopt::experiments {
 
-/// The problems a set of runs needs, each scenario built once before any run. InputError at the descriptor's
-/// locations (start/end ids, files) and for a solver that cannot take the problem (asymmetric costs).
+/// The scenarios a set of runs needs, each built once (Task::prepare) before any run. InputError at the
+/// descriptor's locations (start/end ids, files) and for a method that cannot take the scenario (asymmetric costs).
 class ProblemSet {
  public:
   ProblemSet(const RunPlan& plan, const std::vector<std::size_t>& run_indices, std::vector<std::string>* warnings = nullptr);
-  const SequencingProblem& of(const PlannedRun& run) const;
+  const Prepared& of(const PlannedRun& run) const;
 
  private:
-  std::map<std::string, SequencingProblem> problems_;
+  std::map<std::string, std::shared_ptr<const Prepared>> prepared_;
 };
 
-/// One run: its row (`status` ok, or failed with `message`), or nullopt when `cancel` stopped it midway (an
-/// abandoned run leaves no row, so --resume runs it again).
-std::optional<nlohmann::json> execute_run(const PlannedRun& run, const SequencingProblem& problem,
+/// One run of `plan`: its row (`status` ok, or failed with `message`), or nullopt when `cancel` stopped it midway
+/// (an abandoned run leaves no row, so --resume runs it again).
+std::optional<nlohmann::json> execute_run(const RunPlan& plan, const PlannedRun& run, const Prepared& prepared,
                                           const std::atomic<bool>* cancel = nullptr);
 
 struct RunnerOptions {
@@ -42,6 +44,11 @@ struct RunnerOptions {
   bool retry_failed = false; ///< with resume: rerun runs whose rows are all failed
   const std::atomic<bool>* cancel = nullptr;
   std::string descriptor;    ///< what was run (file or embedded name), for meta.json and messages
+  /// Called after every finished row (from the worker threads, serialised by the runner): for progress displays.
+  std::function<void(const nlohmann::json& row)> on_row;
+  bool write_csv = true;     ///< write DIR/runs.csv at the end (MPI: only rank 0, after every rank is done)
+  bool write_plan = true;    ///< write the frozen plan (MPI: rank 0 does it with write_plan_files before the others start)
+  std::string row_file_tag;  ///< extra tag in the row file names (MPI: ".r<rank>") so that processes never share a file
 };
 
 enum class RunAction { Run, SkipDone, SkipFailed, Rerun, OtherShard };
@@ -68,6 +75,9 @@ struct SweepOutcome {
 /// Run this process's share of the plan. Throws InputError before any run for bad input (see select_runs,
 /// ProblemSet); InfeasibleError when a row cannot be written.
 SweepOutcome run_sweep(const RunPlan& plan, const RunnerOptions& options);
+
+/// The frozen plan in options.out_dir: resolved.yaml, plan.jsonl, meta.json (with `to_run` runs of this session).
+void write_plan_files(const RunPlan& plan, const RunnerOptions& options, std::size_t to_run);
 
 /// Every row in DIR (all runs*.jsonl), one per run id — its first ok row, else its last failed one — in the
 /// order of DIR/plan.jsonl. `torn` counts lines that do not parse (a write cut by a kill) and are skipped.

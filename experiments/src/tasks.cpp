@@ -1,0 +1,664 @@
+// The shipped experiment tasks (task.hpp): sequence, calibrate, handeye, workspace. Each declares its scenario
+// parameters once, builds a scenario once, and turns one resolved run into one row.
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "pickopt/calibration/handeye.hpp"
+#include "pickopt/calibration/handeye_io.hpp"
+#include "pickopt/calibration/handeye_synthetic.hpp"
+#include "pickopt/calibration/point_calibration.hpp"
+#include "pickopt/calibration/point_pairs.hpp"
+#include "pickopt/core/robot_io.hpp"
+#include "pickopt/core/rng.hpp"
+#include "pickopt/core/workspace.hpp"
+#include "pickopt/experiments/problem_source.hpp"
+#include "pickopt/experiments/solve_runs.hpp"
+#include "pickopt/experiments/task.hpp"
+#include "pickopt/solvers/bounds.hpp"
+#include "pickopt/solvers/solver.hpp"
+
+namespace pickopt::experiments {
+namespace {
+
+using nlohmann::json;
+using Type = ScenarioParam::Type;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double deg_to_rad(double d) { return d * M_PI / 180.0; }  // degrees only at input/output
+constexpr double rad_to_deg(double r) { return r * 180.0 / M_PI; }
+
+struct NoOptions {
+  static const OptionTable<NoOptions>& table() {
+    static const OptionTable<NoOptions> t;
+    return t;
+  }
+};
+
+ScenarioParam param(std::string key, Type type, std::string def, std::string doc) {
+  ScenarioParam p;
+  p.key = std::move(key);
+  p.type = type;
+  p.default_value = std::move(def);
+  p.doc = std::move(doc);
+  return p;
+}
+ScenarioParam real(std::string key, std::string def, double lo, bool lo_open, std::string doc, double hi = kInf) {
+  ScenarioParam p = param(std::move(key), Type::Real, std::move(def), std::move(doc));
+  p.lo = lo;
+  p.lo_open = lo_open;
+  p.hi = hi;
+  return p;
+}
+ScenarioParam integer(std::string key, std::string def, double lo, double hi, std::string doc) {
+  ScenarioParam p = param(std::move(key), Type::Integer, std::move(def), std::move(doc));
+  p.lo = lo;
+  p.hi = hi;
+  return p;
+}
+ScenarioParam when(ScenarioParam p, std::string key, std::vector<std::string> values) {
+  p.when_key = std::move(key);
+  p.when_values = std::move(values);
+  return p;
+}
+ScenarioParam only(ScenarioParam p, std::vector<std::string> sources) {
+  p.only_sources = std::move(sources);
+  return p;
+}
+ScenarioParam required(ScenarioParam p) {
+  p.required = true;
+  return p;
+}
+ScenarioParam choice(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
+  ScenarioParam p = param(std::move(key), Type::Choice, std::move(def), std::move(doc));
+  p.choices = std::move(choices);
+  return p;
+}
+
+double elapsed_s(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Settings split between a pipeline's own table and the method's.
+template <class P>
+std::pair<Settings, Settings> split_settings(const OptionTable<P>& pipeline, const Settings& settings) {
+  const auto names = pipeline.describe();
+  Settings own, method;
+  for (const auto& s : settings) {
+    bool mine = false;
+    for (const auto& o : names) mine = mine || o.name == s.key;
+    (mine ? own : method).push_back(s);
+  }
+  return {own, method};
+}
+
+// ---- sequence ------------------------------------------------------------------------------------------------
+
+struct SequencePrepared final : Prepared {
+  SequencingProblem problem;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+class SequenceTask final : public Task {
+ public:
+  static constexpr const char* kName = "sequence";
+  static constexpr const char* kSummary = "picking order of one arm: a solver on a sequencing problem (cost, bound, gap)";
+  using Options = NoOptions;
+  explicit SequenceTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "solver"; }
+  std::string method_kind() const override { return "solver"; }
+  std::vector<MethodInfo> methods() const override {
+    std::vector<MethodInfo> out;
+    for (const auto& s : solvers::SolverRegistry::builtin().list()) out.push_back({s.name, s.summary, s.options});
+    return out;
+  }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    check_settings_at([&](const Settings& s) { solvers::SolverRegistry::builtin().create(method, s); }, settings, fallback);
+  }
+  std::vector<std::string> entry_keys() const override { return {"bound"}; }
+  const ScenarioSchema& scenario() const override {
+    static const ScenarioSchema schema(
+        {
+            param("instance", Type::File, "", "TSPLIB .tsp file"),
+            param("fruits", Type::File, "", "fruit CSV (id,x,y,z[,mass_g], metres)"),
+            required(integer("generate.fruits", "", 1, static_cast<double>(max_problem_nodes()), "number of fruits")),
+            choice("generate.shape", "disc", {"disc", "rectangle", "clusters", "trellis"}, "generator (core/fruits.hpp)"),
+            when(real("generate.radius_m", "0.8", 0, true, "disc radius (Zhang 2024 section 4.1: 0.8 m)"), "generate.shape", {"disc", "clusters"}),
+            real("generate.height_m", "0.6", -1e6, false, "picking plane height (trellis: lowest wire)", 1e6),
+            when(real("generate.width_m", "1.2", 0, true, "extent along y"), "generate.shape", {"rectangle", "trellis"}),
+            when(real("generate.depth_m", "0.8", 0, true, "extent along x"), "generate.shape", {"rectangle"}),
+            when(integer("generate.clusters", "5", 1, 100000, "number of bunches"), "generate.shape", {"clusters"}),
+            when(real("generate.cluster_radius_m", "0.08", 0, true, "bunch radius"), "generate.shape", {"clusters"}),
+            when(integer("generate.rows", "3", 1, 10000, "trellis wires"), "generate.shape", {"trellis"}),
+            when(real("generate.row_spacing_m", "0.25", 0, true, "vertical wire spacing"), "generate.shape", {"trellis"}),
+            when(real("generate.distance_m", "0.6", 0, true, "the wall's distance along x"), "generate.shape", {"trellis"}),
+            when(real("generate.jitter_m", "0.02", 0, false, "uniform jitter in x and z", 1e3), "generate.shape", {"trellis"}),
+            integer("generate.seed", "2024", 0, 1.8e19, "scene seed (fruit positions)"),
+            only(choice("metric", "2d", {"2d", "3d"}, "travel metric: 2d (x, y: Zhang ignores z) or 3d"), {"fruits", "generate"}),
+            param("start", Type::Text, "", "id of the node that must come first (empty: any)"),
+            param("end", Type::Text, "closed", "closed | free | a node id"),
+        },
+        {"instance", "fruits", "generate"},
+        {{"instance", "a TSPLIB instance"}, {"fruits", "a fruit file"}, {"generate", "a generated fruit set"}});
+    return schema;
+  }
+
+  static ProblemSpec spec_of(const Scenario& s) {
+    ProblemSpec spec;
+    if (s.source == "instance") spec.instance = s.text("instance");
+    if (s.source == "fruits") spec.fruits = s.text("fruits");
+    if (s.source == "generate") {
+      spec.generate_n = s.count("generate.fruits");
+      spec.shape = s.text("generate.shape");
+      spec.height_m = s.real("generate.height_m");
+      spec.scene_seed = s.count("generate.seed");
+      auto get = [&](const char* k, double& v) { if (s.has(k)) v = s.real(k); };
+      auto get_n = [&](const char* k, std::size_t& v) { if (s.has(k)) v = s.count(k); };
+      get("generate.radius_m", spec.radius_m);
+      get("generate.width_m", spec.width_m);
+      get("generate.depth_m", spec.depth_m);
+      get_n("generate.clusters", spec.clusters);
+      get("generate.cluster_radius_m", spec.cluster_radius_m);
+      get_n("generate.rows", spec.rows);
+      get("generate.row_spacing_m", spec.row_spacing_m);
+      get("generate.distance_m", spec.distance_m);
+      get("generate.jitter_m", spec.jitter_m);
+    }
+    if (s.has("metric")) spec.metric = s.text("metric");
+    if (s.has("start")) spec.start = s.text("start");
+    spec.end = s.text("end");
+    spec.where.source = s.where_of(s.source == "generate" ? "generate.fruits" : s.source);
+    spec.where.metric = s.where_of("metric");
+    spec.where.start = s.where_of("start");
+    spec.where.end = s.where_of("end");
+    return spec;
+  }
+
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>* warnings) const override {
+    auto p = std::make_shared<SequencePrepared>();
+    p->problem = build_problem(spec_of(s), warnings, &p->positions);
+    return p;
+  }
+  void check_run(const Prepared& prepared, const std::string& method, const InputError::Where& where) const override {
+    const auto& problem = static_cast<const SequencePrepared&>(prepared).problem;
+    if (!solvers::SolverRegistry::builtin().info(method).capabilities.asymmetric && !problem.symmetric)
+      throw InputError(where, method, "this solver accepts only symmetric costs and problem " + problem.name + " is asymmetric",
+                       "a solver that accepts asymmetric costs: see `pickopt solvers`");
+  }
+
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& sp = static_cast<const SequencePrepared&>(prepared);
+    const SequencingProblem& problem = sp.problem;
+    const json& c = q.config;
+    json row = json::object();
+    row["instance"] = problem.name;
+    row["n"] = problem.n;
+    solvers::Budget budget;
+    budget.max_evaluations = c["budget"]["max_evaluations"].get<std::uint64_t>();
+    budget.max_time_s = c["budget"]["max_time_s"].get<double>();
+    budget.cancel = q.cancel;
+    const solvers::SolverResult res =
+        solvers::run_solver(solvers::SolverRegistry::builtin(), c["solver"].get<std::string>(), q.settings, problem, budget, q.seed, q.stream);
+    if (res.termination == solvers::Termination::Cancelled) return std::nullopt;
+    if (res.termination == solvers::Termination::Failed) {
+      row["status"] = "failed";
+      row["message"] = res.message;
+      return row;
+    }
+    row["status"] = "ok";
+    row["cost"] = res.cost;
+    row["runtime_s"] = res.runtime_s;
+    row["evaluations"] = res.evaluations;
+    row["termination"] = solvers::to_string(res.termination);
+    if (!res.message.empty()) row["message"] = res.message;
+    double lb = res.lower_bound;
+    bool proven = res.proven_optimal;
+    if (c["bound"].get<bool>()) {
+      std::string method;
+      const double b = solvers::lower_bound(problem, budget, &method);
+      if (q.cancel && q.cancel->load()) return std::nullopt;
+      if (b > lb) {
+        lb = b;
+        row["bound_method"] = method;
+      }
+    }
+    if (std::isfinite(lb)) {
+      row["lower_bound"] = lb;
+      proven = proven || res.cost <= lb + 1e-9 * std::max(1.0, std::abs(res.cost));
+      row["gap_to_bound"] = gap(res.cost, lb);
+    }
+    row["proven_optimal"] = proven;
+    for (const auto& [k, v] : res.metrics) row["metrics." + k] = v;
+    if (q.trace) {
+      json t = json::array();
+      for (const auto& p : res.trace) t.push_back({p.evaluations, p.time_s, p.cost});
+      row["trace"] = t;
+    }
+    if (q.route) {
+      row["route"] = route_labels(problem, res.order);
+      if (sp.positions.size() == problem.n) {
+        json xyz = json::array();
+        for (int i : res.order) xyz.push_back({sp.positions[i].x(), sp.positions[i].y(), sp.positions[i].z()});
+        row["route_xyz"] = xyz;
+      }
+    }
+    return row;
+  }
+};
+
+// ---- calibrate (point pairs) ------------------------------------------------------------------------------------
+
+/// The pipeline around every point-pair method (point_calibration.hpp), as entry options beside the method's own.
+struct PointPipeline {
+  double ransac_threshold_m = 0;
+  int ransac_max_iterations = 500;
+  double ransac_confidence = 0.999;
+  double trim_k = 0;
+  double trim_floor_m = 1e-6;
+  int trim_max_rounds = 10;
+  bool leave_one_out = false;
+  static const OptionTable<PointPipeline>& table() {
+    using T = OptionTable<PointPipeline>;
+    static const T t = T()
+                           .real("ransac_threshold_m", &PointPipeline::ransac_threshold_m, T::closed(0), T::open(T::inf),
+                                 "RANSAC inlier threshold (m); 0 = RANSAC off")
+                           .integer("ransac_max_iterations", &PointPipeline::ransac_max_iterations, 1, 1000000, "RANSAC samples at most")
+                           .real("ransac_confidence", &PointPipeline::ransac_confidence, T::open(0), T::open(1), "RANSAC adaptive stop")
+                           .real("trim_k", &PointPipeline::trim_k, T::closed(0), T::open(T::inf), "k of median + k MAD trimming; 0 = off")
+                           .real("trim_floor_m", &PointPipeline::trim_floor_m, T::closed(0), T::open(T::inf), "never trim below this residual")
+                           .integer("trim_max_rounds", &PointPipeline::trim_max_rounds, 1, 1000, "trimming rounds at most")
+                           .boolean("leave_one_out", &PointPipeline::leave_one_out, "refit without each pair (loo_rms_mm)");
+    return t;
+  }
+};
+
+struct CalibratePrepared final : Prepared {
+  bool synthetic = false;
+  calibration::PointPairs pairs;           // a file
+  calibration::SyntheticPairsSpec spec;    // synthetic: drawn per repetition
+  std::uint64_t data_seed = 1;
+};
+
+Eigen::Isometry3d pose_from(double x, double y, double z, double roll_deg, double pitch_deg, double yaw_deg) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // Z-Y-X (yaw about z, then pitch about y, then roll about x), the usual robot convention
+  T.linear() = (Eigen::AngleAxisd(deg_to_rad(yaw_deg), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(deg_to_rad(pitch_deg), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(deg_to_rad(roll_deg), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+class CalibrateTask final : public Task {
+ public:
+  static constexpr const char* kName = "calibrate";
+  static constexpr const char* kSummary = "eye-to-hand point-pair calibration (Zhang 2024 section 3.3): errors against a known truth, RMS";
+  using Options = NoOptions;
+  explicit CalibrateTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "method"; }
+  std::string method_kind() const override { return "point-pair method"; }
+  std::vector<std::string> headline_metrics() const override {
+    return {"rotation_error_deg", "translation_error_mm", "rms_mm", "outliers_missed", "runtime_s"};
+  }
+  std::vector<MethodInfo> methods() const override {
+    std::vector<MethodInfo> out;
+    for (const auto& m : calibration::point_methods()) {
+      MethodInfo info{m.name, m.summary, m.options};
+      for (const auto& o : PointPipeline::table().describe()) info.options.push_back(o);
+      out.push_back(info);
+    }
+    return out;
+  }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    check_settings_at(
+        [&](const Settings& s) {
+          const auto [own, rest] = split_settings(PointPipeline::table(), s);
+          PointPipeline p;
+          PointPipeline::table().apply(p, own);
+          calibration::make_point_method(method, rest);
+        },
+        settings, fallback);
+  }
+  const ScenarioSchema& scenario() const override {
+    static const ScenarioSchema schema(
+        {
+            param("pairs", Type::File, "", "point-pair CSV (cx,cy,cz,bx,by,bz)"),
+            only(choice("units", "m", {"m", "mm"}, "unit of the pair file's six columns"), {"pairs"}),
+            integer("synthetic.pairs", "20", 3, 1000000, "number of pairs"),
+            real("synthetic.noise_m", "0.002", 0, false, "camera-point noise sigma on every axis (m)", 10),
+            real("synthetic.noise_x_m", "", 0, false, "camera x noise sigma (m); default noise_m", 10),
+            real("synthetic.noise_y_m", "", 0, false, "camera y noise sigma (m); default noise_m", 10),
+            real("synthetic.noise_z_m", "", 0, false, "camera z (depth) noise sigma (m); default noise_m", 10),
+            real("synthetic.outlier_fraction", "0", 0, false, "fraction of pairs displaced as gross outliers", 0.9),
+            real("synthetic.outlier_m", "0.05", 0, true, "outlier displacement (m)", 100),
+            integer("synthetic.seed", "1", 0, 1.8e19, "data seed: repetition r draws from Rng(seed, r), the same for every method"),
+            real("synthetic.truth.x_m", "0.45", -100, false, "true camera position in the base frame (m)", 100),
+            real("synthetic.truth.y_m", "-0.2", -100, false, "", 100),
+            real("synthetic.truth.z_m", "0.9", -100, false, "", 100),
+            real("synthetic.truth.roll_deg", "-150", -360, false, "true camera orientation, Z-Y-X angles (deg)", 360),
+            real("synthetic.truth.pitch_deg", "20", -360, false, "", 360),
+            real("synthetic.truth.yaw_deg", "-60", -360, false, "", 360),
+        },
+        {"pairs", "synthetic"}, {{"pairs", "a point-pair file"}, {"synthetic", "synthetic pairs"}});
+    return schema;
+  }
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>* warnings) const override {
+    auto p = std::make_shared<CalibratePrepared>();
+    if (s.source == "pairs") {
+      const auto unit = s.text("units") == "mm" ? calibration::LengthUnit::Millimetre : calibration::LengthUnit::Metre;
+      p->pairs = calibration::read_point_pairs(s.text("pairs"), unit);
+      if (warnings) warnings->insert(warnings->end(), p->pairs.warnings.begin(), p->pairs.warnings.end());
+      return p;
+    }
+    p->synthetic = true;
+    auto& spec = p->spec;
+    spec.pairs = s.count("synthetic.pairs");
+    const double sigma = s.real("synthetic.noise_m");
+    spec.noise_sigma_m = Eigen::Vector3d(s.has("synthetic.noise_x_m") ? s.real("synthetic.noise_x_m") : sigma,
+                                         s.has("synthetic.noise_y_m") ? s.real("synthetic.noise_y_m") : sigma,
+                                         s.has("synthetic.noise_z_m") ? s.real("synthetic.noise_z_m") : sigma);
+    spec.outliers = static_cast<std::size_t>(std::llround(s.real("synthetic.outlier_fraction") * static_cast<double>(spec.pairs)));
+    if (spec.pairs - spec.outliers < 3)
+      throw InputError(s.where_of("synthetic.outlier_fraction"), format_number(s.real("synthetic.outlier_fraction")),
+                       "fewer than 3 inlier pairs would remain", "a fraction leaving at least 3 of the " + std::to_string(spec.pairs) + " pairs");
+    spec.outlier_m = s.real("synthetic.outlier_m");
+    spec.camera_in_base = pose_from(s.real("synthetic.truth.x_m"), s.real("synthetic.truth.y_m"), s.real("synthetic.truth.z_m"),
+                                    s.real("synthetic.truth.roll_deg"), s.real("synthetic.truth.pitch_deg"), s.real("synthetic.truth.yaw_deg"));
+    p->data_seed = s.count("synthetic.seed");
+    return p;
+  }
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& p = static_cast<const CalibratePrepared&>(prepared);
+    calibration::PointPairs pairs = p.pairs;
+    std::vector<int> is_outlier;
+    if (p.synthetic) {
+      Rng data(p.data_seed, q.config["repetition"].get<std::uint64_t>());  // paired data: every method sees repetition r's set
+      auto drawn = calibration::make_synthetic_pairs(p.spec, data);
+      pairs = std::move(drawn.pairs);
+      is_outlier = std::move(drawn.is_outlier);
+    }
+    const auto [own, rest] = split_settings(PointPipeline::table(), q.settings);
+    PointPipeline pipe;
+    PointPipeline::table().apply(pipe, own);
+    calibration::CalibrationRequest req;
+    req.method = q.config["method"].get<std::string>();
+    req.settings = rest;
+    req.leave_one_out = pipe.leave_one_out;
+    req.outliers.ransac_threshold_m = pipe.ransac_threshold_m;
+    req.outliers.ransac_max_iterations = pipe.ransac_max_iterations;
+    req.outliers.ransac_confidence = pipe.ransac_confidence;
+    req.outliers.trim_k = pipe.trim_k;
+    req.outliers.trim_floor_m = pipe.trim_floor_m;
+    req.outliers.trim_max_rounds = pipe.trim_max_rounds;
+    Rng run_rng = Rng::for_run(q.seed, q.stream);
+    req.outliers.seed = run_rng.next_u64();  // RANSAC sampling: the run's own stream
+    const auto r = calibration::calibrate_points(pairs, req);
+    json row{{"status", "ok"},
+             {"pairs", pairs.size()},
+             {"inliers", r.inlier_count},
+             {"rms_mm", 1e3 * r.rms_m},
+             {"max_mm", 1e3 * r.max_m},
+             {"runtime_s", r.runtime_s},
+             {"converged", r.converged},
+             {"iterations", r.iterations}};
+    if (pipe.leave_one_out && std::isfinite(r.loo_rms_m)) row["loo_rms_mm"] = 1e3 * r.loo_rms_m;
+    if (p.synthetic) {
+      const Eigen::Isometry3d& truth = p.spec.camera_in_base;
+      row["rotation_error_deg"] = rad_to_deg(calibration::rotation_distance(r.rotation, truth.linear()));
+      row["translation_error_mm"] = 1e3 * (r.t - truth.translation()).norm();
+      std::size_t missed = 0, rejected = 0;
+      for (std::size_t i = 0; i < is_outlier.size(); ++i) {
+        if (is_outlier[i] && r.inliers[i]) ++missed;
+        if (!is_outlier[i] && !r.inliers[i]) ++rejected;
+      }
+      row["outliers_missed"] = missed;
+      row["inliers_rejected"] = rejected;
+    }
+    for (const auto& [k, v] : r.diagnostics) row["metrics." + k] = v;
+    return row;
+  }
+};
+
+// ---- handeye (pose pairs) ---------------------------------------------------------------------------------------
+
+struct HandEyePrepared final : Prepared {
+  bool synthetic = false;
+  std::vector<calibration::PosePair> pairs;
+  calibration::SyntheticHandEyeSpec spec;
+  calibration::HandEyeSetup setup = calibration::HandEyeSetup::EyeToHand;
+  std::uint64_t data_seed = 1;
+};
+
+class HandEyeTask final : public Task {
+ public:
+  static constexpr const char* kName = "handeye";
+  static constexpr const char* kSummary = "pose-pair hand-eye calibration (AX=XB, AX=ZB): errors of X and Z against a known truth, spreads";
+  using Options = NoOptions;
+  explicit HandEyeTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "method"; }
+  std::string method_kind() const override { return "hand-eye method"; }
+  std::vector<std::string> headline_metrics() const override {
+    return {"x_rotation_error_deg", "x_translation_error_mm", "rotation_spread_deg", "translation_spread_mm", "runtime_s"};
+  }
+  std::vector<MethodInfo> methods() const override {
+    std::vector<MethodInfo> out;
+    for (const auto& m : calibration::handeye_methods()) {
+      MethodInfo info{m.name, m.summary, m.options};
+      for (const auto& o : calibration::handeye_options_table().describe()) info.options.push_back(o);
+      out.push_back(info);
+    }
+    return out;
+  }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    check_settings_at(
+        [&](const Settings& s) {
+          const auto [own, rest] = split_settings(calibration::handeye_options_table(), s);
+          calibration::HandEyeOptions o;
+          calibration::handeye_options_table().apply(o, own);
+          calibration::make_handeye_method(method, rest);
+        },
+        settings, fallback);
+  }
+  const ScenarioSchema& scenario() const override {
+    static const ScenarioSchema schema(
+        {
+            param("poses", Type::File, "", "pose-pair file (MoveIt JSON, camodocal YAML, CSV)"),
+            only(param("poses2", Type::File, "", "camera pose stream (CSV), paired row by row with poses"), {"poses"}),
+            choice("setup", "eye-to-hand", {"eye-to-hand", "eye-in-hand"}, "camera mounting"),
+            integer("synthetic.pairs", "20", 3, 100000, "number of pose pairs"),
+            real("synthetic.max_tilt_deg", "45", 0, true, "flange orientations: random turn of up to this (deg)", 180),
+            real("synthetic.rotation_noise_deg", "0.1", 0, false, "marker pose rotation noise per axis (deg)", 90),
+            real("synthetic.translation_noise_m", "0.001", 0, false, "marker pose translation noise per axis (m)", 10),
+            real("synthetic.outlier_fraction", "0", 0, false, "fraction of pairs whose marker pose is turned by outlier_rotation_deg", 0.9),
+            real("synthetic.outlier_rotation_deg", "20", 0, true, "outlier rotation (deg)", 180),
+            integer("synthetic.seed", "1", 0, 1.8e19, "data seed: repetition r draws from Rng(seed, r), the same for every method"),
+        },
+        {"poses", "synthetic"}, {{"poses", "a pose-pair file"}, {"synthetic", "synthetic pose pairs"}});
+    return schema;
+  }
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>*) const override {
+    auto p = std::make_shared<HandEyePrepared>();
+    p->setup = calibration::parse_handeye_setup(s.text("setup"), s.where_of("setup"));
+    if (s.source == "poses") {
+      p->pairs = calibration::read_pose_pairs(s.text("poses"), s.has("poses2") ? s.text("poses2") : std::string());
+      return p;
+    }
+    p->synthetic = true;
+    auto& spec = p->spec;
+    spec.setup = p->setup;
+    // Known truths: eye-to-hand X = camera in base (1.1 m ahead, looking back and down at the workspace), Z = marker in
+    // the flange; eye-in-hand X = camera in the flange, Z = marker in the base.
+    if (p->setup == calibration::HandEyeSetup::EyeToHand) {
+      spec.X = pose_from(1.1, 0.2, 0.9, -140, 10, 170);
+      spec.Z = pose_from(0.0, 0.03, 0.06, 0, 0, 30);
+    } else {
+      spec.X = pose_from(0.05, 0.0, 0.08, 0, -15, 90);
+      spec.Z = pose_from(0.6, 0.1, 0.0, 0, 0, 20);
+    }
+    spec.pairs = s.count("synthetic.pairs");
+    spec.max_tilt_deg = s.real("synthetic.max_tilt_deg");
+    spec.marker_rotation_noise_deg = s.real("synthetic.rotation_noise_deg");
+    spec.marker_translation_noise_m = s.real("synthetic.translation_noise_m");
+    const auto outliers = static_cast<std::size_t>(std::llround(s.real("synthetic.outlier_fraction") * static_cast<double>(spec.pairs)));
+    if (spec.pairs - outliers < 3)
+      throw InputError(s.where_of("synthetic.outlier_fraction"), format_number(s.real("synthetic.outlier_fraction")),
+                       "fewer than 3 inlier pairs would remain", "a fraction leaving at least 3 of the " + std::to_string(spec.pairs) + " pairs");
+    for (std::size_t i = 0; i < outliers; ++i) spec.outliers.push_back(spec.pairs - 1 - i * (spec.pairs / std::max<std::size_t>(outliers, 1)));
+    spec.outlier_rotation_deg = s.real("synthetic.outlier_rotation_deg");
+    p->data_seed = s.count("synthetic.seed");
+    return p;
+  }
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& p = static_cast<const HandEyePrepared&>(prepared);
+    std::vector<calibration::PosePair> pairs = p.pairs;
+    if (p.synthetic) {
+      Rng data(p.data_seed, q.config["repetition"].get<std::uint64_t>());
+      pairs = calibration::make_synthetic_pose_pairs(p.spec, data);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = calibration::calibrate_handeye(pairs, p.setup, q.config["method"].get<std::string>(), q.settings);
+    json row{{"status", "ok"},
+             {"pairs", pairs.size()},
+             {"runtime_s", elapsed_s(t0)},
+             {"rotation_spread_deg", r.rotation_spread_deg},
+             {"translation_spread_mm", 1e3 * r.translation_spread_m},
+             {"motions_used", r.motions_used},
+             {"refits", r.refits}};
+    std::size_t inliers = 0;
+    for (bool b : r.inliers) inliers += b;
+    row["inliers"] = inliers;
+    if (p.synthetic) {
+      row["x_rotation_error_deg"] = rad_to_deg(calibration::rotation_error_rad(r.X, p.spec.X));
+      row["x_translation_error_mm"] = 1e3 * calibration::translation_error_m(r.X, p.spec.X);
+      row["z_rotation_error_deg"] = rad_to_deg(calibration::rotation_error_rad(r.Z, p.spec.Z));
+      row["z_translation_error_mm"] = 1e3 * calibration::translation_error_m(r.Z, p.spec.Z);
+    }
+    if (!r.note.empty()) row["message"] = r.note;
+    return row;
+  }
+};
+
+// ---- workspace (Monte Carlo) ------------------------------------------------------------------------------------
+
+struct WorkspacePrepared final : Prepared {
+  RobotModel robot;
+  double height_m = 0.6;
+};
+
+/// The one workspace method: uniform joint samples inside the limits (Zhang 2024 section 4.1, Figs. 10-11).
+struct MonteCarloWorkspace {
+  static constexpr const char* kName = "monte-carlo";
+  static constexpr const char* kSummary = "uniform joint samples inside the limits, reach, voxel volume, SLI (Zhang 2024 Figs. 10-11; Ma 2023 eqs. 1-2)";
+  struct Options {
+    std::size_t samples = 200000;
+    double voxel_m = 0.02;
+    double slice_half_thickness_m = 0.01;
+    static const OptionTable<Options>& table() {
+      using T = OptionTable<Options>;
+      static const T t = T()
+                             .integer("samples", &Options::samples, 100, 100000000, "joint samples")
+                             .real("voxel_m", &Options::voxel_m, T::open(0), T::closed(1), "voxel edge for the volume estimate (m)")
+                             .real("slice_half_thickness_m", &Options::slice_half_thickness_m, T::open(0), T::closed(1),
+                                   "points within this of the plane belong to it (m)");
+      return t;
+    }
+  };
+};
+
+class WorkspaceTask final : public Task {
+ public:
+  static constexpr const char* kName = "workspace";
+  static constexpr const char* kSummary = "Monte Carlo workspace of a robot: reach, volume, structural length index, reach on a plane";
+  using Options = NoOptions;
+  explicit WorkspaceTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "method"; }
+  std::string method_kind() const override { return "workspace method"; }
+  std::vector<std::string> headline_metrics() const override {
+    return {"max_reach_m", "volume_m3", "sli", "plane_radius_m", "runtime_s"};
+  }
+  std::vector<MethodInfo> methods() const override {
+    return {{MonteCarloWorkspace::kName, MonteCarloWorkspace::kSummary, MonteCarloWorkspace::Options::table().describe()}};
+  }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    if (method != MonteCarloWorkspace::kName) throw InputError(fallback, method, "unknown workspace method", MonteCarloWorkspace::kName);
+    check_settings_at([](const Settings& s) { options_from<MonteCarloWorkspace>(s); }, settings, fallback);
+  }
+  const ScenarioSchema& scenario() const override {
+    static const ScenarioSchema schema({
+        param("robot", Type::Text, "aubo_i5", "a shipped robot name or a robot YAML file"),
+        real("plane_height_m", "0.6", -100, false, "height of the plane whose reach is reported (Zhang Fig. 11: 0.6 m)", 100),
+    });
+    return schema;
+  }
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>*) const override {
+    auto p = std::make_shared<WorkspacePrepared>();
+    std::string robot = s.text("robot");
+    if (robot.find('/') != std::string::npos || robot.find(".yaml") != std::string::npos) {
+      const std::filesystem::path path(robot);
+      if (!path.is_absolute()) robot = (std::filesystem::path(s.base_dir) / path).lexically_normal().string();
+    }
+    try {
+      p->robot = load_robot(robot);
+    } catch (const InputError& e) {
+      throw InputError(s.where_of("robot"), s.text("robot"), "unknown robot", "a shipped robot name or a robot YAML file (" + std::string(e.what()) + ")");
+    }
+    p->height_m = s.real("plane_height_m");
+    return p;
+  }
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& p = static_cast<const WorkspacePrepared&>(prepared);
+    const auto o = options_from<MonteCarloWorkspace>(q.settings);
+    WorkspaceOptions w;
+    w.samples = o.samples;
+    w.voxel_m = o.voxel_m;
+    w.slice_half_thickness_m = o.slice_half_thickness_m;
+    Rng run_rng = Rng::for_run(q.seed, q.stream);
+    w.seed = run_rng.next_u64();
+    const auto t0 = std::chrono::steady_clock::now();
+    const WorkspaceSummary s = summarize_workspace(p.robot, w, {p.height_m});
+    json row{{"status", "ok"},
+             {"samples", s.samples},
+             {"runtime_s", elapsed_s(t0)},
+             {"max_reach_m", s.max_reach_m},
+             {"volume_m3", s.volume_m3},
+             {"sphere_volume_m3", s.sphere_volume_m3},
+             {"link_length_sum_m", s.link_length_sum_m},
+             {"sli", s.sli},
+             {"sli_voxel", s.sli_voxel}};
+    if (!s.planes.empty()) {
+      row["plane_radius_m"] = s.planes.front().radius_m;
+      row["plane_points"] = s.planes.front().points;
+    }
+    return row;
+  }
+};
+
+}  // namespace
+
+double gap(double cost, double reference) {
+  if (!std::isfinite(cost) || !std::isfinite(reference) || reference == 0) return std::numeric_limits<double>::quiet_NaN();
+  return (cost - reference) / std::abs(reference);
+}
+
+const TaskRegistry& tasks() {
+  static const TaskRegistry registry = [] {
+    TaskRegistry r("task");
+    r.add<SequenceTask>();
+    r.add<CalibrateTask>();
+    r.add<HandEyeTask>();
+    r.add<WorkspaceTask>();
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace pickopt::experiments
