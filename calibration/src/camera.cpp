@@ -87,6 +87,25 @@ Eigen::Vector3d deproject(const CameraIntrinsics& k, const Eigen::Vector2d& pixe
   return {u.point.x() * depth_m, u.point.y() * depth_m, depth_m};
 }
 
+Eigen::Matrix3Xd camera_points(const CameraRows& rows, const CameraIntrinsics& k) {
+  if (rows.kind != CameraRows::Kind::PixelDepth) return rows.values;
+  Eigen::Matrix3Xd camera(3, rows.values.cols());
+  for (Eigen::Index i = 0; i < rows.values.cols(); ++i) {
+    const auto r = static_cast<std::size_t>(i);
+    const int line = r < rows.lines.size() ? rows.lines[r] : 0;
+    const double u = rows.values(0, i), v = rows.values(1, i), depth = rows.values(2, i);
+    if (u < 0 || u > k.width || v < 0 || v > k.height)
+      throw InputError({rows.source, line, "u,v"}, fmt::format("({}, {})", u, v), "pixel outside the image",
+                       fmt::format("0 <= u <= {}, 0 <= v <= {}", k.width, k.height));
+    try {
+      camera.col(i) = deproject(k, {u, v}, depth);
+    } catch (const InfeasibleError& e) {
+      throw InputError({rows.source, line, "u,v,depth"}, fmt::format("({}, {}, {})", u, v, depth), e.what());
+    }
+  }
+  return camera;
+}
+
 void validate_intrinsics(const CameraIntrinsics& k, const std::string& source) {
   auto positive = [&](double v, const char* key) {
     if (!(v > 0) || !std::isfinite(v)) throw InputError({source, 0, key}, format_number(v), "must be positive and finite", "> 0");

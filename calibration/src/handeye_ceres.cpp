@@ -53,11 +53,11 @@ ceres::LossFunction* make_loss(const std::string& name, double scale) {
 
 }  // namespace
 
-const OptionTable<CeresRefinement::Options>& CeresRefinement::options_table() {
+const OptionTable<CeresRefinement::Options>& CeresRefinement::Options::table() {
   using T = OptionTable<Options>;
   static const T t = [] {
-    T table;
-    table.choice("init", &Options::init, {"park", "shah"}, "starting point: park (Z by averaging) or shah")
+    T tab;
+    tab.choice("init", &Options::init, {"park", "shah"}, "starting point: park (Z by averaging) or shah")
         .choice("loss", &Options::loss, {"none", "huber", "cauchy", "soft-l1"}, "robust loss on each pair's residual")
         .real("loss_scale", &Options::loss_scale, T::open(0), T::closed(T::inf),
               "robust loss scale in units of the normalised residual (sigmas)")
@@ -66,7 +66,7 @@ const OptionTable<CeresRefinement::Options>& CeresRefinement::options_table() {
         .real("sigma_translation_m", &Options::sigma_translation_m, T::open(0), T::closed(T::inf),
               "expected translation error of one pair (m)")
         .integer("max_iterations", &Options::max_iterations, 1, 100000, "Levenberg-Marquardt iterations at most");
-    return table;
+    return tab;
   }();
   return t;
 }

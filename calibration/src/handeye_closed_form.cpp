@@ -43,11 +43,6 @@ void add_motion_options(OptionTable<Opt>& t) {
             "drop motions whose rotation is above this: near 180 deg the axis sign is undetermined (deg)");
 }
 
-void check_motion_options(const MotionOptions& o) {
-  if (o.min_rotation_deg >= o.max_rotation_deg)
-    throw InputError({"option", 0, "min_rotation_deg"}, fmt::format("{} >= {}", o.min_rotation_deg, o.max_rotation_deg),
-                     "min_rotation_deg must be below max_rotation_deg", "min_rotation_deg < max_rotation_deg");
-}
 
 /// One Tsai–Lenz rotation solve in the frame re-centred by C: returns C * X~ and the angle of X~.
 struct TsaiSolve {
@@ -82,17 +77,23 @@ TsaiSolve tsai_rotation(const std::vector<RelativeMotion>& motions, const Eigen:
 
 }  // namespace
 
-const OptionTable<TsaiLenz::Options>& TsaiLenz::options_table() {
+void MotionOptions::validate() const {
+  if (min_rotation_deg >= max_rotation_deg)
+    throw InputError({"option", 0, "min_rotation_deg"}, fmt::format("{} >= {}", min_rotation_deg, max_rotation_deg),
+                     "min_rotation_deg must be below max_rotation_deg", "min_rotation_deg < max_rotation_deg");
+}
+
+const OptionTable<TsaiLenz::Options>& TsaiLenz::Options::table() {
   static const OptionTable<Options> t = [] {
-    OptionTable<Options> table;
-    add_motion_options(table);
-    return table;
+    OptionTable<Options> tab;
+    add_motion_options(tab);
+    return tab;
   }();
   return t;
 }
 
 HandEyeEstimate TsaiLenz::estimate(const HandEyeProblem& problem, const std::vector<bool>& use) const {
-  check_motion_options(options);
+  options.validate();  // `options` is a public member: it may have changed since construction
   const auto motions = relative_motions(problem, use, options);
   // Fixed re-centring rotations tried only when the system is singular in the current frame (X~ of exactly 180 deg).
   static const std::array<Eigen::Matrix3d, 3> fallback{
@@ -125,17 +126,17 @@ HandEyeEstimate TsaiLenz::estimate(const HandEyeProblem& problem, const std::vec
   return est;
 }
 
-const OptionTable<ParkMartin::Options>& ParkMartin::options_table() {
+const OptionTable<ParkMartin::Options>& ParkMartin::Options::table() {
   static const OptionTable<Options> t = [] {
-    OptionTable<Options> table;
-    add_motion_options(table);
-    return table;
+    OptionTable<Options> tab;
+    add_motion_options(tab);
+    return tab;
   }();
   return t;
 }
 
 HandEyeEstimate ParkMartin::estimate(const HandEyeProblem& problem, const std::vector<bool>& use) const {
-  check_motion_options(options);
+  options.validate();  // `options` is a public member: it may have changed since construction
   const auto motions = relative_motions(problem, use, options);
   // Park & Martin 1994: R_X = (M^T M)^-1/2 M^T, M = sum beta alpha^T; equivalently U V^T of sum alpha beta^T.
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -152,17 +153,17 @@ HandEyeEstimate ParkMartin::estimate(const HandEyeProblem& problem, const std::v
   return est;
 }
 
-const OptionTable<Daniilidis::Options>& Daniilidis::options_table() {
+const OptionTable<Daniilidis::Options>& Daniilidis::Options::table() {
   static const OptionTable<Options> t = [] {
-    OptionTable<Options> table;
-    add_motion_options(table);
-    return table;
+    OptionTable<Options> tab;
+    add_motion_options(tab);
+    return tab;
   }();
   return t;
 }
 
 HandEyeEstimate Daniilidis::estimate(const HandEyeProblem& problem, const std::vector<bool>& use) const {
-  check_motion_options(options);
+  options.validate();  // `options` is a public member: it may have changed since construction
   const auto motions = relative_motions(problem, use, options);
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(6 * static_cast<Eigen::Index>(motions.size()), 8);
   for (std::size_t k = 0; k < motions.size(); ++k) {
@@ -222,7 +223,7 @@ HandEyeEstimate Daniilidis::estimate(const HandEyeProblem& problem, const std::v
   return est;
 }
 
-const OptionTable<Shah::Options>& Shah::options_table() {
+const OptionTable<Shah::Options>& Shah::Options::table() {
   static const OptionTable<Options> t;
   return t;
 }

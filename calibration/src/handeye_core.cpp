@@ -1,5 +1,5 @@
 // Hand–eye pipeline shared by every method: canonical form, relative motions, SE(3) averaging, per-pair
-// deviations, the k*MAD inlier mask with refits, and the method registry.
+// deviations, the k*MAD inlier mask with refits, and the method registry (one line per method).
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -30,50 +30,10 @@ double robust_threshold(const std::vector<double>& d, double k, double floor) {
   return std::max(floor, med + k * 1.4826 * median(dev));
 }
 
-template <class Method>
-struct MethodModel final : HandEyeMethod {
-  explicit MethodModel(Method m) : method(std::move(m)) {}
-  HandEyeEstimate estimate(const HandEyeProblem& problem, const std::vector<bool>& use) const override {
-    return method.estimate(problem, use);
-  }
-  std::map<std::string, std::string> option_values() const override {
-    return Method::options_table().values(method.options);
-  }
-  Method method;
-};
-
-struct Registration {
-  std::string name, summary;
-  std::vector<OptionInfo> (*describe)();
-  std::unique_ptr<HandEyeMethod> (*make)(const Settings&);
-  std::string (*known_options)();
-};
-
-template <class Method>
-Registration registration() {
-  return {Method::name, Method::summary, [] { return Method::options_table().describe(); },
-          [](const Settings& s) -> std::unique_ptr<HandEyeMethod> {
-            Method m;
-            Method::options_table().apply(m.options, s);
-            return std::make_unique<MethodModel<Method>>(std::move(m));
-          },
-          [] { return Method::options_table().known_names(); }};
-}
-
-const std::vector<Registration>& registry() {
-  static const std::vector<Registration> r{registration<TsaiLenz>(), registration<ParkMartin>(),
-                                           registration<Daniilidis>(), registration<Shah>(),
-                                           registration<CeresRefinement>()};
-  return r;
-}
-
-const Registration& find_method(const std::string& name) {
-  std::string names;
-  for (const auto& r : registry()) {
-    if (r.name == name) return r;
-    names += (names.empty() ? "" : "|") + r.name;
-  }
-  throw InputError({"option", 0, "--method"}, name, "unknown hand-eye method", names);
+std::string option_names(const std::vector<OptionInfo>& options) {
+  std::string s;
+  for (const auto& o : options) s += (s.empty() ? "" : ", ") + o.name;
+  return s.empty() ? std::string("(this one takes no options)") : s;
 }
 
 }  // namespace
@@ -208,36 +168,48 @@ const OptionTable<HandEyeOptions>& handeye_options_table() {
   return table;
 }
 
+const HandEyeMethodRegistry& handeye_method_registry() {
+  static const HandEyeMethodRegistry registry = [] {
+    HandEyeMethodRegistry r("hand-eye method", "|");
+    r.add<TsaiLenz>();
+    r.add<ParkMartin>();
+    r.add<Daniilidis>();
+    r.add<Shah>();
+    r.add<CeresRefinement>();
+    return r;
+  }();
+  return registry;
+}
+
 std::vector<HandEyeMethodInfo> handeye_methods() {
   std::vector<HandEyeMethodInfo> out;
-  for (const auto& r : registry()) out.push_back({r.name, r.summary, r.describe()});
+  for (const auto& m : handeye_method_registry().list()) out.push_back({m.name, m.summary, m.options});
   return out;
 }
 
-std::unique_ptr<HandEyeMethod> make_handeye_method(const std::string& name, const Settings& settings) {
-  return find_method(name).make(settings);
+std::unique_ptr<HandEyeMethod> make_handeye_method(const std::string& name, const Settings& settings,
+                                                   const InputError::Where& where) {
+  return handeye_method_registry().create(name, settings, where);
 }
 
 HandEyeResult calibrate_handeye(const std::vector<PosePair>& pairs, HandEyeSetup setup, const std::string& method_name,
-                                const Settings& settings) {
-  const Registration& reg = find_method(method_name);
+                                const Settings& settings, const InputError::Where& method_where) {
+  const auto& info = handeye_method_registry().info(method_name, method_where);
   // Route each setting to the pipeline table or the method's table; a key neither knows is an error naming both.
   Settings common, own;
-  std::vector<std::string> method_keys;
-  for (const auto& o : reg.describe()) method_keys.push_back(o.name);
   const auto pipeline_keys = handeye_options_table().describe();
   for (const auto& s : settings) {
     const bool is_common = std::any_of(pipeline_keys.begin(), pipeline_keys.end(), [&](const OptionInfo& o) { return o.name == s.key; });
-    const bool is_own = std::find(method_keys.begin(), method_keys.end(), s.key) != method_keys.end();
+    const bool is_own = std::any_of(info.options.begin(), info.options.end(), [&](const OptionInfo& o) { return o.name == s.key; });
     if (is_common) common.push_back(s);
     else if (is_own) own.push_back(s);
     else
       throw InputError(s.where, s.key, "unknown option for hand-eye method '" + method_name + "'",
-                       "method: " + reg.known_options() + "; pipeline: " + handeye_options_table().known_names());
+                       "method: " + option_names(info.options) + "; pipeline: " + handeye_options_table().known_names());
   }
   HandEyeOptions opt;
   handeye_options_table().apply(opt, common);
-  const auto method = reg.make(own);
+  const auto method = handeye_method_registry().create(method_name, own, method_where);
 
   if (pairs.size() < 3)
     throw InputError({"pose pairs", 0, ""}, std::to_string(pairs.size()) + " pair(s)",

@@ -219,18 +219,24 @@ const std::vector<std::string> kPairColumns{"fx", "fy", "fz", "fqx", "fqy", "fqz
                                             "mx", "my", "mz", "mqx", "mqy", "mqz", "mqw"};
 const std::vector<std::string> kStreamColumns{"x", "y", "z", "qx", "qy", "qz", "qw"};
 const char* kPairLayout = "[t,]fx,fy,fz,fqx,fqy,fqz,fqw,mx,my,mz,mqx,mqy,mqz,mqw (one row per pair)";
-const char* kStreamLayout = "[t,]x,y,z,qx,qy,qz,qw (one stream per file; give the camera stream with --poses2)";
+// How to give the camera stream, naming where the caller takes it from (e.g. a command-line option) when it says.
+std::string camera_stream_hint(const InputError::Where& camera_stream, const std::string& what) {
+  return "give the " + what + (camera_stream.key.empty() ? " as a second file" : " with " + camera_stream.key);
+}
+std::string stream_layout(const InputError::Where& camera_stream) {
+  return "[t,]x,y,z,qx,qy,qz,qw (one stream per file; " + camera_stream_hint(camera_stream, "camera stream") + ")";
+}
 
-std::vector<Eigen::Isometry3d> read_stream(const std::string& path) {
+std::vector<Eigen::Isometry3d> read_stream(const std::string& path, const std::string& layout) {
   const CsvRows csv = read_csv(path);
   std::vector<std::size_t> idx;
   if (!csv.header.empty()) {
-    idx = columns(csv, path, kStreamColumns, {"t"}, kStreamLayout);
+    idx = columns(csv, path, kStreamColumns, {"t"}, layout);
   } else if (!csv.rows.empty()) {
     const std::size_t w = csv.rows.front().size();
     if (w != 7 && w != 8)
       throw InputError({path, csv.lines.front(), ""}, std::to_string(w) + " columns", "a header-less pose stream needs 7 or 8 columns",
-                       kStreamLayout);
+                       layout);
     for (std::size_t k = 0; k < 7; ++k) idx.push_back(k + (w == 8 ? 1 : 0));
   }
   std::vector<Eigen::Isometry3d> poses;
@@ -256,18 +262,22 @@ PoseFileFormat detect_pose_file_format(const std::string& path) {
   return PoseFileFormat::Csv;
 }
 
-std::vector<PosePair> read_pose_pairs(const std::string& path, const std::string& camera_stream) {
+std::vector<PosePair> read_pose_pairs(const std::string& path, const std::string& camera_stream,
+                                      const InputError::Where& camera_stream_where) {
   const PoseFileFormat f = detect_pose_file_format(path);
   if (!camera_stream.empty()) {
+    const std::string& key = camera_stream_where.key;
     if (f != PoseFileFormat::Csv)
-      throw InputError({path, 0, "--poses2"}, camera_stream, "a second pose file is only read with CSV pose streams",
-                       "--poses robot.csv --poses2 camera.csv, or one pose-pair file alone");
-    return read_csv_pose_streams(path, camera_stream);
+      throw InputError({path, 0, key.empty() ? "camera stream" : key}, camera_stream,
+                       "a second pose file is only read with CSV pose streams",
+                       "a robot stream CSV with a camera stream CSV" + (key.empty() ? "" : " (" + key + ")") +
+                           ", or one pose-pair file alone");
+    return read_csv_pose_streams(path, camera_stream, camera_stream_where);
   }
   switch (f) {
     case PoseFileFormat::MoveItJson: return read_moveit_pose_samples(path);
     case PoseFileFormat::OpenCvYaml: return read_opencv_pose_pairs(path);
-    case PoseFileFormat::Csv: return read_csv_pose_pairs(path);
+    case PoseFileFormat::Csv: return read_csv_pose_pairs(path, camera_stream_where);
   }
   return {};
 }
@@ -341,13 +351,14 @@ std::vector<PosePair> read_opencv_pose_pairs(const std::string& path) {
   return out;
 }
 
-std::vector<PosePair> read_csv_pose_pairs(const std::string& path) {
+std::vector<PosePair> read_csv_pose_pairs(const std::string& path, const InputError::Where& camera_stream_where) {
   const CsvRows csv = read_csv(path);
   if (csv.header.empty())
     throw InputError({path, csv.lines.empty() ? 0 : csv.lines.front(), ""}, "", "a pose-pair CSV needs a header", kPairLayout);
   if (std::find(csv.header.begin(), csv.header.end(), "fx") == csv.header.end() &&
       std::find(csv.header.begin(), csv.header.end(), "x") != csv.header.end())
-    throw InputError({path, 1, ""}, "", "this is a single pose stream; give the matching camera stream with --poses2", kStreamLayout);
+    throw InputError({path, 1, ""}, "", "this is a single pose stream; " + camera_stream_hint(camera_stream_where, "matching camera stream"),
+                     stream_layout(camera_stream_where));
   const auto idx = columns(csv, path, kPairColumns, {"t"}, kPairLayout);
   std::vector<PosePair> out;
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
@@ -360,9 +371,11 @@ std::vector<PosePair> read_csv_pose_pairs(const std::string& path) {
   return out;
 }
 
-std::vector<PosePair> read_csv_pose_streams(const std::string& robot_path, const std::string& camera_path) {
-  const auto robot = read_stream(robot_path);
-  const auto camera = read_stream(camera_path);
+std::vector<PosePair> read_csv_pose_streams(const std::string& robot_path, const std::string& camera_path,
+                                            const InputError::Where& camera_stream_where) {
+  const std::string layout = stream_layout(camera_stream_where);
+  const auto robot = read_stream(robot_path, layout);
+  const auto camera = read_stream(camera_path, layout);
   if (robot.size() != camera.size())
     throw InputError({camera_path, 0, ""}, fmt::format("{} rows vs {} in {}", camera.size(), robot.size(), robot_path),
                      "the robot and camera streams must have the same number of rows (paired by order)", "equal row counts");

@@ -10,13 +10,13 @@
 
 namespace pickopt::calibration {
 
-const OptionTable<AffineLs::Options>& AffineLs::option_table() {
-  static const OptionTable<Options> table;  // the paper's method has no tuning knobs
-  return table;
+const OptionTable<AffineLs::Options>& AffineLs::Options::table() {
+  static const OptionTable<Options> t;  // the paper's method has no tuning knobs
+  return t;
 }
 
 PointFit AffineLs::fit(const PointPairs& pairs) const {
-  if (pairs.size() < min_pairs)
+  if (pairs.size() < kMinPairs)
     throw InputError({pairs.source, 0, ""}, std::to_string(pairs.size()) + " pairs",
                      "affine-ls fits 12 parameters and needs at least 4 pairs", ">= 4 non-coplanar pairs");
   // With an intercept, OLS of eq. 24 separates: A = (Σ b̃ c̃ᵀ)(Σ c̃ c̃ᵀ)⁻¹, t = b̄ − A c̄ on centred points.

@@ -43,9 +43,9 @@ std::unique_ptr<ceres::LossFunction> make_loss(const std::string& name, double s
 
 }  // namespace
 
-const OptionTable<CeresSe3::Options>& CeresSe3::option_table() {
+const OptionTable<CeresSe3::Options>& CeresSe3::Options::table() {
   using T = OptionTable<Options>;
-  static const T table = T()
+  static const T t = T()
       .choice("loss", &Options::loss, {"none", "huber", "cauchy", "soft-l1"}, "robust loss on each pair's 3-D residual")
       .real("loss_scale_m", &Options::loss_scale_m, T::open(0), T::open(T::inf),
             "residual (m) where the robust loss starts to down-weight a pair")
@@ -56,17 +56,21 @@ const OptionTable<CeresSe3::Options>& CeresSe3::option_table() {
             "camera-frame noise sigma along z, the depth axis (m)")
       .boolean("covariance", &Options::covariance, "compute the 6x6 covariance with ceres::Covariance")
       .integer("max_iterations", &Options::max_iterations, 1, 10000, "Levenberg–Marquardt iterations");
-  return table;
+  return t;
+}
+
+void CeresSe3::Options::validate() const {
+  const Eigen::Vector3d sigma(sigma_x_m, sigma_y_m, sigma_z_m);
+  if (sigma.maxCoeff() > 0 && !(sigma.minCoeff() > 0))
+    throw InputError({"option", 0, "sigma_x_m,sigma_y_m,sigma_z_m"}, fmt::format("{}, {}, {}", sigma_x_m, sigma_y_m, sigma_z_m),
+                     "per-axis noise needs all three sigmas", "all three > 0, or all three 0 (isotropic)");
 }
 
 PointFit CeresSe3::fit(const PointPairs& pairs) const {
   const Options& o = options;
+  o.validate();  // `options` is a public member: it may have changed since construction
   const Eigen::Vector3d sigma(o.sigma_x_m, o.sigma_y_m, o.sigma_z_m);
   const bool noise_given = sigma.maxCoeff() > 0;
-  if (noise_given && !(sigma.minCoeff() > 0))
-    throw InputError({"option", 0, "sigma_x_m,sigma_y_m,sigma_z_m"},
-                     fmt::format("{}, {}, {}", o.sigma_x_m, o.sigma_y_m, o.sigma_z_m),
-                     "per-axis noise needs all three sigmas", "all three > 0, or all three 0 (isotropic)");
   const double sigma_ref = noise_given ? sigma.minCoeff() : 1.0;
   const Eigen::Vector3d weight = noise_given ? Eigen::Vector3d(sigma_ref / sigma.x(), sigma_ref / sigma.y(),
                                                                sigma_ref / sigma.z())

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <mutex>
 
 #include "orthogonal_nlp.hpp"
 #include "pickopt/calibration/point_methods.hpp"
@@ -149,19 +150,27 @@ std::string status_text(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-const OptionTable<IpoptOrthogonal::Options>& IpoptOrthogonal::option_table() {
+const OptionTable<IpoptOrthogonal::Options>& IpoptOrthogonal::Options::table() {
   using T = OptionTable<Options>;
-  static const T table = T()
+  static const T t = T()
       .real("tol", &Options::tol, T::open(0), T::open(1), "Ipopt convergence tolerance on the scaled KKT error")
       .integer("max_iter", &Options::max_iter, 1, 100000, "Ipopt iteration limit")
       .choice("hessian", &Options::hessian, {"exact", "limited-memory"},
               "exact Hessian of the Lagrangian, or Ipopt's L-BFGS approximation")
       .choice("start", &Options::start, {"affine", "identity"},
               "start from the affine least-squares block projected to a rotation, or from the identity");
-  return table;
+  return t;
 }
 
+namespace {
+// Debian's Ipopt solves its linear systems with sequential MUMPS, which keeps global state and is not reentrant:
+// two fits at once in one process crashed (measured: a 3-thread calibration sweep, SIGSEGV and "MPI_PACK_SIZE should
+// not be called" from MUMPS' MPI stubs). Every Ipopt solve in pickopt holds this lock.
+std::mutex g_ipopt_mutex;
+}  // namespace
+
 PointFit IpoptOrthogonal::fit(const PointPairs& pairs) const {
+  const std::lock_guard<std::mutex> lock(g_ipopt_mutex);
   const OrthogonalNlp nlp(pairs);
   PointFit f;
   std::string first_start = options.start;

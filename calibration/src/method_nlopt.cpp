@@ -46,9 +46,9 @@ std::string result_text(nlopt::result r) {
 
 }  // namespace
 
-const OptionTable<NloptOrthogonal::Options>& NloptOrthogonal::option_table() {
+const OptionTable<NloptOrthogonal::Options>& NloptOrthogonal::Options::table() {
   using T = OptionTable<Options>;
-  static const T table = T()
+  static const T t = T()
       .choice("algorithm", &Options::algorithm, {"slsqp", "auglag-lbfgs"},
               "NLopt LD_SLSQP, or AUGLAG (augmented Lagrangian) with an LD_LBFGS inner solver")
       .real("xtol_rel", &Options::xtol_rel, T::open(0), T::open(1), "relative tolerance on the variables")
@@ -56,7 +56,7 @@ const OptionTable<NloptOrthogonal::Options>& NloptOrthogonal::option_table() {
       .integer("max_evaluations", &Options::max_evaluations, 1, 10000000, "objective evaluations")
       .choice("start", &Options::start, {"affine", "identity"},
               "start from the affine least-squares block projected to a rotation, or from the identity");
-  return table;
+  return t;
 }
 
 PointFit NloptOrthogonal::fit(const PointPairs& pairs) const {

@@ -5,9 +5,9 @@
 
 namespace pickopt::calibration {
 
-const OptionTable<RigidSvd::Options>& RigidSvd::option_table() {
-  static const OptionTable<Options> table;
-  return table;
+const OptionTable<RigidSvd::Options>& RigidSvd::Options::table() {
+  static const OptionTable<Options> t;
+  return t;
 }
 
 PointFit RigidSvd::fit(const PointPairs& pairs) const {

@@ -117,9 +117,10 @@ double median(std::vector<double> v) {
 
 // A rigid transform keeps distances, so the camera and base point clouds must have the same spread;
 // a ratio near 1000 is one column group in mm and the other in m.
-void check_units(PointPairs& p, LengthUnit unit) {
+// `units` names where the unit is set (e.g. a command-line option) for the hints.
+void check_units(PointPairs& p, LengthUnit unit, const InputError::Where& units) {
   const double sc = rms_spread(p.camera), sb = rms_spread(p.base);
-  const std::string hint = "the same unit for all six columns, given with --units m|mm (convert one group first)";
+  const std::string hint = "the same unit for all six columns, given with " + units.key + " m|mm (convert one group first)";
   if (sc > 0 && sb > 0) {
     const double ratio = sb / sc;
     if (ratio > 100 || ratio < 0.01)
@@ -140,18 +141,18 @@ void check_units(PointPairs& p, LengthUnit unit) {
   const double typical = median(norms);
   if (unit == LengthUnit::Metre && typical > 20)
     throw InputError({p.source, 0, "cx,cy,cz"}, fmt::format("median camera distance {:.4g} m", typical),
-                     "the values look like millimetres (a depth camera sees no further than ~20 m)", "--units mm");
+                     "the values look like millimetres (a depth camera sees no further than ~20 m)", units.key + " mm");
   if (unit == LengthUnit::Millimetre && typical < 0.01)
     throw InputError({p.source, 0, "cx,cy,cz"}, fmt::format("median camera distance {:.4g} mm", typical * 1000),
-                     "the values look like metres (a depth camera sees nothing closer than ~10 mm)", "--units m");
+                     "the values look like metres (a depth camera sees nothing closer than ~10 mm)", units.key + " m");
 }
 
 }  // namespace
 
-LengthUnit parse_length_unit(const std::string& text, const std::string& option) {
+LengthUnit parse_length_unit(const std::string& text, const InputError::Where& where) {
   if (text == "m") return LengthUnit::Metre;
   if (text == "mm") return LengthUnit::Millimetre;
-  throw InputError({"command line", 0, option}, text, "unknown length unit", "m, mm");
+  throw InputError(where, text, "unknown length unit", "m, mm");
 }
 
 PointPairs PointPairs::subset(const std::vector<int>& mask) const {
@@ -177,7 +178,8 @@ PointPairs PointPairs::without(std::size_t skip) const {
   return subset(mask);
 }
 
-PointPairs parse_point_pairs(const std::string& csv_text, const std::string& source, LengthUnit unit) {
+PointPairs parse_point_pairs(const std::string& csv_text, const std::string& source, LengthUnit unit,
+                             const InputError::Where& units_where) {
   const Table t = read_table(csv_text, source, {{"cx", "cy", "cz", "bx", "by", "bz"}}, 0, "point-pair");
   if (t.rows.size() < 3)
     throw InputError({source, t.last_line, ""}, std::to_string(t.rows.size()) + " pairs", "fewer than 3 point pairs",
@@ -194,12 +196,12 @@ PointPairs parse_point_pairs(const std::string& csv_text, const std::string& sou
     p.camera.col(i) = scale * Eigen::Vector3d(r[0], r[1], r[2]);
     p.base.col(i) = scale * Eigen::Vector3d(r[3], r[4], r[5]);
   }
-  check_units(p, unit);
+  check_units(p, unit, units_where);
   return p;
 }
 
-PointPairs read_point_pairs(const std::string& path, LengthUnit unit) {
-  return parse_point_pairs(read_text_file(path, "point-pair file", "a readable CSV file", ""), path, unit);
+PointPairs read_point_pairs(const std::string& path, LengthUnit unit, const InputError::Where& units_where) {
+  return parse_point_pairs(read_text_file(path, "point-pair file", "a readable CSV file", ""), path, unit, units_where);
 }
 
 CameraRows parse_camera_rows(const std::string& csv_text, const std::string& source, LengthUnit unit,

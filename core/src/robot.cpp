@@ -1,5 +1,7 @@
 #include "pickopt/core/robot.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "pickopt/core/errors.hpp"
@@ -116,6 +118,26 @@ Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vec
                 Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   t.translation() = xyz;
+  return t;
+}
+
+Eigen::Isometry3d pose_from_row_major(const std::vector<double>& values, const InputError::Where& where) {
+  if (values.size() != 16)
+    throw InputError(where, std::to_string(values.size()) + " numbers", "a pose is a 4x4 matrix", "16 numbers, row-major");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = values[static_cast<std::size_t>(4 * r + c)];
+  if (!m.allFinite()) throw InputError(where, "", "the pose has a non-finite entry", "finite numbers");
+  const Eigen::Matrix3d rot = m.topLeftCorner<3, 3>();
+  const double ortho = (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm();
+  if (ortho > 1e-6 || rot.determinant() < 0)
+    throw InputError(where, fmt::format("|R^T R - I| = {:.3g}, det = {:.6g}", ortho, rot.determinant()),
+                     "the 3x3 block of the pose is not a rotation", "a proper rotation (orthonormal, det +1) to 1e-6");
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw InputError(where, "last row", "the last row of the pose must be 0,0,0,1", "0,0,0,1");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = rot;
+  t.translation() = m.topRightCorner<3, 1>();
   return t;
 }
 

@@ -160,7 +160,7 @@ std::vector<std::string> shipped_robot_names() {
   return names;
 }
 
-RobotModel load_robot(const std::string& name_or_path) {
+RobotModel load_robot(const std::string& name_or_path, const InputError::Where& where) {
   const auto& files = embedded::robot_files();
   if (auto it = files.find(name_or_path); it != files.end()) return robot_from_yaml(it->second, "embedded:" + name_or_path + ".yaml");
   const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
@@ -169,7 +169,7 @@ RobotModel load_robot(const std::string& name_or_path) {
   if (looks_like_path) return load_robot_file(name_or_path);
   std::string list;
   for (const auto& kv : files) list += (list.empty() ? "" : ", ") + kv.first;
-  throw InputError({"command line", 0, "--robot"}, name_or_path, "unknown robot", list + ", or a path to a robot YAML file");
+  throw InputError(where, name_or_path, "unknown robot", list + ", or a path to a robot YAML file");
 }
 
 }  // namespace pickopt

@@ -186,15 +186,16 @@ void add_calibrate_command(CLI::App& app, Output& out) {
     }
     if (pairs_file.empty())
       throw InputError({"command line", 0, "--pairs"}, "", "missing point-pair file", "--pairs FILE.csv");
-    const LengthUnit unit = parse_length_unit(units);
+    const LengthUnit unit = parse_length_unit(units, option_where("--units"));
     CalibrationRequest req;
     req.method = method;
     if (!loss.empty()) req.settings = loss_settings(loss, method);
     for (const auto& s : sets) req.settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
     req.outliers = outliers;
     req.leave_one_out = !no_loo;
-    make_point_method(req.method, req.settings);  // unknown method/options fail before the file is read
-    const PointPairs pairs = read_point_pairs(pairs_file, unit);
+    // unknown method/options fail before the file is read
+    make_point_method(req.method, req.settings, option_where("--method"));
+    const PointPairs pairs = read_point_pairs(pairs_file, unit, option_where("--units"));
     for (const auto& w : pairs.warnings) out.warn(w);  // now: they explain a calibration that then fails
     const PointCalibration r = calibrate_points(pairs, req);
     for (const auto& w : r.warnings)  // the result repeats the reader's warnings
@@ -221,30 +222,15 @@ void add_transform_command(CLI::App& app, Output& out) {
   add_output_option(sub, "--out", out_file, "write the output (CSV, or JSON with --format json) atomically to a file");
   add_format_option(sub, format);
   sub->callback([&out] {
-    const LengthUnit unit = parse_length_unit(units);
+    const LengthUnit unit = parse_length_unit(units, option_where("--units"));
     const StaticTransform tf = load_static_transform(calibration_file);
     const CameraRows rows =
         read_camera_rows(points_file, unit, pixel_depth ? CameraRows::Kind::PixelDepth : CameraRows::Kind::CameraPoint);
-    Eigen::Matrix3Xd camera = rows.values;
-    if (rows.kind == CameraRows::Kind::PixelDepth) {
-      if (intrinsics_file.empty())
-        throw InputError({points_file, 0, "u,v,depth"}, "", "pixel + depth rows need the camera intrinsics",
-                         "--intrinsics FILE.yaml");
-      const CameraIntrinsics k = load_intrinsics(intrinsics_file);
-      for (Eigen::Index i = 0; i < camera.cols(); ++i) {
-        const int line = rows.lines[static_cast<std::size_t>(i)];
-        const double u = rows.values(0, i), v = rows.values(1, i);
-        if (u < 0 || u > k.width || v < 0 || v > k.height)
-          throw InputError({points_file, line, "u,v"}, fmt::format("({}, {})", u, v), "pixel outside the image",
-                           fmt::format("0 <= u <= {}, 0 <= v <= {}", k.width, k.height));
-        try {
-          camera.col(i) = deproject(k, {u, v}, rows.values(2, i));
-        } catch (const InfeasibleError& e) {
-          throw InputError({points_file, line, "u,v,depth"}, fmt::format("({}, {}, {})", u, v, rows.values(2, i)),
-                           e.what());
-        }
-      }
-    }
+    if (rows.kind == CameraRows::Kind::PixelDepth && intrinsics_file.empty())
+      throw InputError({points_file, 0, "u,v,depth"}, "", "pixel + depth rows need the camera intrinsics",
+                       "--intrinsics FILE.yaml");
+    const Eigen::Matrix3Xd camera =
+        rows.kind == CameraRows::Kind::PixelDepth ? camera_points(rows, load_intrinsics(intrinsics_file)) : rows.values;
     Eigen::Matrix3Xd base(3, camera.cols());
     for (Eigen::Index i = 0; i < camera.cols(); ++i) base.col(i) = tf.apply(camera.col(i));
     std::string text;

@@ -74,8 +74,8 @@ void add_handeye_command(CLI::App& app, Output& out) {
     const HandEyeSetup setup = calibration::parse_handeye_setup(setup_text, {"command line", 0, "--setup"});
     Settings settings;
     for (const auto& s : sets) settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
-    const auto pairs = calibration::read_pose_pairs(poses, poses2);
-    const auto r = calibration::calibrate_handeye(pairs, setup, method, settings);
+    const auto pairs = calibration::read_pose_pairs(poses, poses2, option_where("--poses2"));
+    const auto r = calibration::calibrate_handeye(pairs, setup, method, settings, option_where("--method"));
     std::vector<int> inliers;
     for (bool b : r.inliers) inliers.push_back(b ? 1 : 0);
     const auto inlier_count = static_cast<std::size_t>(std::count(r.inliers.begin(), r.inliers.end(), true));

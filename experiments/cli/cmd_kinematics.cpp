@@ -18,23 +18,6 @@ nlohmann::json row_major(const Eigen::Isometry3d& t) {
   return a;
 }
 
-Eigen::Isometry3d pose_from_row_major(const std::vector<double>& v) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
-  const Eigen::Matrix3d rot = m.topLeftCorner<3, 3>();
-  const double ortho = (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm();
-  if (ortho > 1e-6 || rot.determinant() < 0)
-    throw InputError({"command line", 0, "--pose"}, fmt::format("|R^T R - I| = {:.3g}, det = {:.6g}", ortho, rot.determinant()),
-                     "the 3x3 block of the pose is not a rotation", "a proper rotation (orthonormal, det +1) to 1e-6");
-  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-    throw InputError({"command line", 0, "--pose"}, "last row", "the last row of the pose must be 0,0,0,1", "0,0,0,1");
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = rot;
-  t.translation() = m.topRightCorner<3, 1>();
-  return t;
-}
-
 std::string fixed(double v, int digits = 6) { return fmt::format("{:.{}f}", v, digits); }
 
 }  // namespace
@@ -66,7 +49,7 @@ void add_fk_command(CLI::App& app, Output& out) {
   sub->add_option("--joints", joints, "q1,...,qn in radians")->required();
   add_format_option(sub, format);
   sub->callback([&out] {
-    const RobotModel robot = load_robot(robot_name);
+    const RobotModel robot = load_robot(robot_name, option_where("--robot"));
     const auto q = parse_numbers_option(joints, "--joints", robot.dof());
     const Eigen::Isometry3d t = fk(robot, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())));
     if (format == Format::Json) {
@@ -91,8 +74,8 @@ void add_ik_command(CLI::App& app, Output& out) {
   sub->add_flag("--numeric", numeric, "use the numeric multi-start solver even when a closed form exists");
   add_format_option(sub, format);
   sub->callback([&out] {
-    const RobotModel robot = load_robot(robot_name);
-    const Eigen::Isometry3d target = pose_from_row_major(parse_numbers_option(pose, "--pose", 16));
+    const RobotModel robot = load_robot(robot_name, option_where("--robot"));
+    const Eigen::Isometry3d target = pose_from_row_major(parse_numbers_option(pose, "--pose", 16), option_where("--pose"));
     IkOptions opt;
     opt.within_limits = within;
     const IkResult res = numeric ? ik_numeric(robot, target, opt) : ik(robot, target, opt);
@@ -127,7 +110,7 @@ void add_workspace_command(CLI::App& app, Output& out) {
   add_seed_option(sub, "--seed", opt.seed, "random seed");
   add_format_option(sub, format);
   sub->callback([&out] {
-    const RobotModel robot = load_robot(robot_name);
+    const RobotModel robot = load_robot(robot_name, option_where("--robot"));
     std::vector<double> hs = heights;
     if (hs.empty()) hs = {0.40, 0.55, 0.60, 0.71, 0.80, 0.92};  // Zhang et al. 2024, Fig. 11 (a)-(f)
     const WorkspaceSummary s = summarize_workspace(robot, opt, hs);

@@ -45,7 +45,8 @@ void add_solve_command(CLI::App& app, Output& out) {
   sub->callback([&out] {
     run.settings.clear();
     for (const auto& s : sets) run.settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
-    solvers::SolverRegistry::builtin().create(run.solver, run.settings);  // bad names and options fail before any file is read
+    // bad names and options fail before any file is read
+    solvers::SolverRegistry::builtin().create(run.solver, run.settings, option_where("--solver"));
     const SequencingProblem problem = experiments::build_problem(spec, &out.warnings);
     const experiments::SolveSummary summary = experiments::solve_runs(problem, run);
     if (!tour_out.empty())

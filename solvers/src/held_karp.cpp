@@ -72,8 +72,8 @@ SolverResult HeldKarpSolver::solve(const SequencingProblem& p, const Budget& bud
     throw InputError({p.name, 0, "max_n"}, std::to_string(n),
                      fmt::format("held-karp needs 2^n*n states: n = {} needs {:.3g} GiB, limit {:.3g} GiB and max_n = {}; use bnb",
                                  n, gib, options_.max_memory_gib, options_.max_n),
-                     fmt::format("n <= {} with a table within max_memory_gib = {:.3g} GiB (--set max_n=..., "
-                                 "--set max_memory_gib=...), or --solver bnb", options_.max_n, options_.max_memory_gib));
+                     fmt::format("n <= {} with a table within max_memory_gib = {:.3g} GiB (options max_n / "
+                                 "max_memory_gib), or solver bnb", options_.max_n, options_.max_memory_gib));
   Progress progress(budget);
   const DpShape s = shape_of(p);
   const int m = static_cast<int>(s.others.size());

@@ -65,43 +65,44 @@ SolverResult Progress::finish(std::vector<int> order, double cost, Termination d
 }
 
 void SolverRegistry::add(SolverInfo info, Factory factory) {
-  for (const auto& e : entries_)
-    if (e.info.name == info.name) throw std::logic_error("solver registered twice: " + info.name);
-  entries_.push_back({std::move(info), std::move(factory)});
+  registry_.add({info.name, info.summary, info.options, info.capabilities}, std::move(factory));
+  remember(registry_.info(info.name));
 }
 
-std::string SolverRegistry::names() const {
+void SolverRegistry::remember(const Base::Info& info) {
+  infos_.push_back({info.name, info.summary, info.extra, info.options});
+}
+
+const SolverInfo& SolverRegistry::info(const std::string& name, const InputError::Where& where) const {
+  registry_.info(name, where);  // an unknown name throws here, listing the registered ones
+  return *std::find_if(infos_.begin(), infos_.end(), [&](const SolverInfo& i) { return i.name == name; });
+}
+
+std::unique_ptr<Solver> SolverRegistry::create(const std::string& name, const Settings& settings,
+                                               const InputError::Where& where) const {
+  return registry_.create(name, settings, where);
+}
+
+namespace {
+std::string asymmetric_solvers(const SolverRegistry& registry) {
   std::string s;
-  for (const auto& e : entries_) s += (s.empty() ? "" : ", ") + e.info.name;
+  for (const auto& i : registry.list())
+    if (i.capabilities.asymmetric) s += (s.empty() ? "" : ", ") + i.name;
   return s;
 }
-
-const SolverInfo& SolverRegistry::info(const std::string& name) const {
-  for (const auto& e : entries_)
-    if (e.info.name == name) return e.info;
-  throw InputError({"command line", 0, "--solver"}, name, "unknown solver", names());
-}
-
-std::unique_ptr<Solver> SolverRegistry::create(const std::string& name, const Settings& settings) const {
-  for (const auto& e : entries_)
-    if (e.info.name == name) return e.factory(settings);
-  throw InputError({"command line", 0, "--solver"}, name, "unknown solver", names());
-}
-
-std::vector<SolverInfo> SolverRegistry::list() const {
-  std::vector<SolverInfo> out;
-  for (const auto& e : entries_) out.push_back(e.info);
-  return out;
-}
+}  // namespace
 
 SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
                         const SequencingProblem& problem, const Budget& budget, std::uint64_t seed,
-                        std::uint64_t stream) {
-  const SolverInfo& info = registry.info(name);
-  if (!info.capabilities.asymmetric && !problem.symmetric)
-    throw InputError({problem.name, 0, "--solver"}, name, "this solver accepts only symmetric costs and the problem is asymmetric",
-                     "a solver that accepts asymmetric costs: see `pickopt solvers`");
-  const auto solver = registry.create(name, settings);  // option errors surface before any run
+                        std::uint64_t stream, const InputError::Where& where) {
+  const SolverInfo& info = registry.info(name, where);
+  if (!info.capabilities.asymmetric && !problem.symmetric) {
+    const bool given = !where.file.empty() || !where.key.empty();
+    throw InputError(given ? where : InputError::Where{problem.name, 0, "solver"}, name,
+                     "this solver accepts only symmetric costs and the problem is asymmetric",
+                     "a solver that accepts asymmetric costs: " + asymmetric_solvers(registry));
+  }
+  const auto solver = registry.create(name, settings, where);  // option errors surface before any run
   Rng rng(seed, stream);
   SolverResult r;
   try {

@@ -93,6 +93,57 @@ TEST(Deprojection, RefusesBadDepthAndPointsBehindTheCamera) {
   EXPECT_THROW(project(k, {0.1, 0.1, -0.5}), InfeasibleError);
 }
 
+CameraRows pixel_rows(const std::vector<Eigen::Vector3d>& uvd, const std::vector<int>& lines) {
+  CameraRows rows;
+  rows.kind = CameraRows::Kind::PixelDepth;
+  rows.source = "detections.csv";
+  rows.lines = lines;
+  rows.values.resize(3, static_cast<Eigen::Index>(uvd.size()));
+  for (std::size_t i = 0; i < uvd.size(); ++i) rows.values.col(static_cast<Eigen::Index>(i)) = uvd[i];
+  return rows;
+}
+
+TEST(CameraPoints, PixelDepthRowsAreDeprojectedAndCameraPointsKept) {
+  const CameraIntrinsics k = d435_like();
+  const CameraRows rows = pixel_rows({{100, 200, 0.8}, {640, 480, 1.5}, {0, 0, 0.3}}, {2, 3, 5});
+  const Eigen::Matrix3Xd c = camera_points(rows, k);
+  ASSERT_EQ(c.cols(), 3);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const Eigen::Vector3d uvd = rows.values.col(i);
+    EXPECT_LT((c.col(i) - deproject(k, uvd.head<2>(), uvd.z())).norm(), 1e-15) << i;
+    EXPECT_LT((project(k, c.col(i)) - uvd.head<2>()).norm(), 1e-9) << i;  // the image corners included
+  }
+  CameraRows points = rows;
+  points.kind = CameraRows::Kind::CameraPoint;
+  EXPECT_EQ(camera_points(points, k), points.values);
+}
+
+TEST(CameraPoints, APixelOutsideTheImageIsAnInputErrorAtItsRow) {
+  const CameraIntrinsics k = d435_like();
+  for (const Eigen::Vector3d& bad : {Eigen::Vector3d(641, 100, 1), Eigen::Vector3d(-0.5, 100, 1), Eigen::Vector3d(10, 481, 1),
+                                    Eigen::Vector3d(10, -1, 1)}) {
+    try {
+      camera_points(pixel_rows({{100, 200, 0.8}, bad}, {4, 9}), k);
+      FAIL() << bad.transpose();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "detections.csv");
+      EXPECT_EQ(e.where().line, 9);
+      EXPECT_EQ(e.where().key, "u,v");
+      EXPECT_THAT(e.what(), HasSubstr("pixel outside the image"));
+      EXPECT_EQ(e.allowed(), "0 <= u <= 640, 0 <= v <= 480");
+    }
+  }
+  // A depth deproject() refuses is the row's error as well.
+  try {
+    camera_points(pixel_rows({{100, 200, 0.0}}, {6}), k);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 6);
+    EXPECT_EQ(e.where().key, "u,v,depth");
+    EXPECT_THAT(e.what(), HasSubstr("not a valid depth"));
+  }
+}
+
 TEST(IntrinsicsYaml, ReadsAllKeys) {
   const CameraIntrinsics k = intrinsics_from_yaml(
       "width: 640\nheight: 480\nfx: 615.3\nfy: 615.9\ncx: 324.1\ncy: 238.7\ndistortion: [0.1, -0.2, 0.001, 0.002, 0.05]\n",

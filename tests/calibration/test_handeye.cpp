@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "pickopt/calibration/handeye.hpp"
@@ -14,7 +15,14 @@ using pc::HandEyeSetup;
 
 namespace {
 
-const std::vector<std::string> kMethods{"tsai", "park", "daniilidis", "shah", "ceres"};
+// Every registered method: the property tests iterate the registry, so a new method cannot skip them.
+const std::vector<std::string> kMethods = pc::handeye_method_registry().name_list();
+
+std::string param_name(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
 constexpr double kDeg = M_PI / 180.0;
 
 pc::SyntheticHandEyeSpec spec_for(HandEyeSetup setup, double x_angle_rad = 2.0) {
@@ -145,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(AllMethodsBothSetups, HandEyeExact,
                          ::testing::Combine(::testing::ValuesIn(kMethods),
                                             ::testing::Values(HandEyeSetup::EyeInHand, HandEyeSetup::EyeToHand)),
                          [](const auto& test_info) {
-                           return std::get<0>(test_info.param) + "_" +
+                           return param_name(std::get<0>(test_info.param)) + "_" +
                                   (std::get<1>(test_info.param) == HandEyeSetup::EyeInHand ? "eye_in_hand" : "eye_to_hand");
                          });
 
@@ -280,7 +288,7 @@ TEST(HandEye, RegistryListsMethodsWithOptions) {
   const auto methods = pc::handeye_methods();
   std::vector<std::string> names;
   for (const auto& m : methods) names.push_back(m.name);
-  EXPECT_EQ(names, kMethods);
+  EXPECT_EQ(names, (std::vector<std::string>{"tsai", "park", "daniilidis", "shah", "ceres"}));
   for (const auto& m : methods) {
     EXPECT_FALSE(m.summary.empty());
     if (m.name == "tsai" || m.name == "park" || m.name == "daniilidis") {
@@ -300,6 +308,64 @@ TEST(HandEye, RegistryListsMethodsWithOptions) {
   }
   const auto method = pc::make_handeye_method("park", {{"min_rotation_deg", "10", {}}});
   EXPECT_EQ(method->option_values().at("min_rotation_deg"), "10");
+}
+
+class EveryHandEyeMethod : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryHandEyeMethod, DeclaresEachOptionWithDocAndADefaultThatRoundTrips) {
+  const std::string m = GetParam();
+  const auto& info = pc::handeye_method_registry().info(m);
+  EXPECT_FALSE(info.summary.empty());
+  pickopt::Settings defaults;
+  for (const auto& o : info.options) {
+    EXPECT_FALSE(o.doc.empty()) << m << "." << o.name;
+    defaults.push_back({o.name, o.default_value, {"test", 0, o.name}});
+  }
+  const auto built = pc::make_handeye_method(m, defaults);  // the listed defaults are accepted as settings
+  const auto values = built->option_values();
+  EXPECT_EQ(values.size(), info.options.size());
+  for (const auto& o : info.options) EXPECT_EQ(values.at(o.name), o.default_value) << m << "." << o.name;
+  EXPECT_THROW(pc::make_handeye_method(m, {{"no_such_option", "1", {}}}), pickopt::InputError);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryHandEyeMethod, ::testing::ValuesIn(kMethods),
+                         [](const auto& tp) { return param_name(tp.param); });
+
+// "A method built directly from its options struct is validated too."
+TEST(HandEyeErrors, AMethodBuiltDirectlyFromBadOptionsThrows) {
+  pc::ParkMartin::Options crossed;
+  crossed.min_rotation_deg = 50;
+  crossed.max_rotation_deg = 40;
+  EXPECT_THROW(static_cast<void>(pc::ParkMartin(crossed)), pickopt::InputError);  // validate(): min < max
+  pc::TsaiLenz::Options motions;
+  motions.motions = "random";
+  EXPECT_THROW(static_cast<void>(pc::TsaiLenz(motions)), pickopt::InputError);  // the table's choices
+  pc::Daniilidis::Options wide;
+  wide.max_rotation_deg = 200;
+  EXPECT_THROW(static_cast<void>(pc::Daniilidis(wide)), pickopt::InputError);
+  EXPECT_THROW(static_cast<void>(pc::CeresRefinement(pc::CeresRefinement::Options{.init = "tsai"})), pickopt::InputError);
+  EXPECT_THROW(static_cast<void>(pc::CeresRefinement(pc::CeresRefinement::Options{.sigma_translation_m = 0})), pickopt::InputError);
+  EXPECT_EQ(pc::ParkMartin(pc::ParkMartin::Options{}).option_values().at("motions"), "all");
+}
+
+TEST(HandEyeErrors, AnUnknownMethodIsNamedAtTheCallersLocation) {
+  const auto spec = spec_for(HandEyeSetup::EyeToHand);
+  pickopt::Rng rng(1, 0);
+  const auto pairs = pc::make_synthetic_pose_pairs(spec, rng);
+  try {
+    pc::calibrate_handeye(pairs, HandEyeSetup::EyeToHand, "parc", {}, {"command line", 0, "--method"});
+    FAIL();
+  } catch (const pickopt::InputError& e) {
+    EXPECT_EQ(e.where().key, "--method");
+    EXPECT_EQ(e.allowed(), "tsai|park|daniilidis|shah|ceres");
+    EXPECT_NE(std::string(e.what()).find("did you mean 'park'?"), std::string::npos) << e.what();
+  }
+  try {
+    pc::make_handeye_method("horaud");
+    FAIL();
+  } catch (const pickopt::InputError& e) {
+    EXPECT_EQ(e.where().key, "method");  // no flag name in the library
+  }
 }
 
 TEST(HandEyeErrors, BadRequests) {

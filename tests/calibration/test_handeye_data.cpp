@@ -13,7 +13,8 @@ using pc::HandEyeSetup;
 
 namespace {
 
-const std::vector<std::string> kMethods{"tsai", "park", "daniilidis", "shah", "ceres"};
+// Every registered method (the registry's list, so a new method is held to the real data too).
+const std::vector<std::string> kMethods = pc::handeye_method_registry().name_list();
 constexpr double kDegPerRad = 180.0 / M_PI;
 
 double angle_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {

@@ -250,8 +250,11 @@ TEST_F(HandEyeIo, CsvTwoStreams) {
   const auto r = write("robot.csv", robot), c = write("camera.csv", camera);
   expect_same_pairs(pc::read_pose_pairs(r, c), pairs, 1e-12);
   // A single stream alone is refused with a hint.
-  auto e = input_error([&] { pc::read_pose_pairs(r); });
-  EXPECT_NE(std::string(e.what()).find("--poses2"), std::string::npos) << e.what();
+  auto e = input_error([&] { pc::read_pose_pairs(r, {}, {"command line", 0, "--poses2"}); });
+  EXPECT_NE(std::string(e.what()).find("--poses2"), std::string::npos) << e.what();  // the caller's option
+  e = input_error([&] { pc::read_pose_pairs(r); });
+  EXPECT_NE(std::string(e.what()).find("give the matching camera stream as a second file"), std::string::npos) << e.what();
+  EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();  // the library names no flag
   // Row counts must match.
   e = input_error([&] { pc::read_pose_pairs(r, write("short.csv", camera.substr(0, camera.rfind('\n', camera.size() - 2) + 1))); });
   EXPECT_NE(std::string(e.what()).find("same number of rows"), std::string::npos) << e.what();

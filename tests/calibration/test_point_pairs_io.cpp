@@ -8,6 +8,7 @@ namespace pickopt::calibration {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kRows =
     "0.1,0.0,1.0,0.5,-0.1,1.3\n"
@@ -96,11 +97,20 @@ TEST(PointPairCsv, MixedUnitsAreCaughtWithAHint) {
   expect_error("100,0,1000,500,-100,1300\n0,200,900,300,-200,1200\n-200,100,1100,400,-400,1400\n", 0, "cx,cy,cz",
                "look like millimetres");
   expect_error(kRows, 0, "cx,cy,cz", "look like metres", LengthUnit::Millimetre);
+  // The hint names where the caller lets the unit be set (a command-line option here), the library no flag.
+  const std::string mixed = "0.1,0.0,1.0,500,-100,1300\n0.0,0.2,0.9,300,-200,1200\n-0.2,0.1,1.1,400,-400,1400\n";
   try {
-    parse_point_pairs("0.1,0.0,1.0,500,-100,1300\n0.0,0.2,0.9,300,-200,1200\n-0.2,0.1,1.1,400,-400,1400\n", "p.csv",
-                      LengthUnit::Metre);
+    parse_point_pairs(mixed, "p.csv", LengthUnit::Metre, {"command line", 0, "--units"});
+    FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--units"));
+    EXPECT_THAT(e.what(), HasSubstr("given with --units m|mm"));
+  }
+  try {
+    parse_point_pairs(mixed, "p.csv", LengthUnit::Metre);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("given with units m|mm"));
+    EXPECT_THAT(e.what(), Not(HasSubstr("--")));
   }
 }
 
@@ -164,6 +174,14 @@ TEST(LengthUnitOption, OnlyMetresAndMillimetres) {
   EXPECT_EQ(parse_length_unit("m"), LengthUnit::Metre);
   EXPECT_EQ(parse_length_unit("mm"), LengthUnit::Millimetre);
   EXPECT_THROW(parse_length_unit("cm"), InputError);
+  try {
+    parse_length_unit("cm", {"study.yaml", 3, "calibration.units"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "study.yaml");
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.where().key, "calibration.units");
+  }
 }
 
 }  // namespace

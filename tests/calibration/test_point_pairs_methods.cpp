@@ -3,6 +3,8 @@
 // the empirical spread, and the registry's errors.
 #include <gmock/gmock.h>
 
+#include <cctype>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -22,19 +24,64 @@ using test::rotation_error_deg;
 using test::set;
 using test::synthetic;
 
-const std::vector<std::string> kMethods{"affine-ls", "rigid-svd", "ceres", "ipopt", "nlopt"};
+// Every registered method: the property tests below iterate the registry, so a new method cannot skip them.
+const std::vector<std::string> kMethods = point_method_registry().name_list();
 
-TEST(PointMethods, NoiseFreePairsGiveTheExactTransform) {
+std::string param_name(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
+
+class EveryPointMethod : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryPointMethod, NoiseFreePairsGiveTheExactTransform) {
+  const std::string m = GetParam();
   const auto s = synthetic(1, 0.0);
-  for (const auto& m : kMethods) {
-    const PointCalibration r = calibrate_points(s.pairs, request(m));
-    EXPECT_LT(rotation_error_deg(r), 1e-6) << m;
-    EXPECT_LT((r.t - camera_truth().translation()).norm(), 1e-8) << m;
-    EXPECT_LT(r.rms_m, 1e-8) << m;
-    EXPECT_TRUE(test::is_rotation(r.rotation, 1e-9)) << m;
-    EXPECT_TRUE(r.converged) << m << ": " << r.termination;
+  const PointCalibration r = calibrate_points(s.pairs, request(m));
+  EXPECT_LT(rotation_error_deg(r), 1e-6) << m;
+  EXPECT_LT((r.t - camera_truth().translation()).norm(), 1e-8) << m;
+  EXPECT_LT(r.rms_m, 1e-8) << m;
+  EXPECT_TRUE(test::is_rotation(r.rotation, 1e-9)) << m;
+  EXPECT_TRUE(r.converged) << m << ": " << r.termination;
+  EXPECT_EQ(r.method, m);
+}
+
+TEST_P(EveryPointMethod, DeclaresEachOptionWithDocAndADefaultThatRoundTrips) {
+  const std::string m = GetParam();
+  const auto& info = point_method_registry().info(m);
+  EXPECT_FALSE(info.summary.empty());
+  EXPECT_GE(info.extra, 3u) << m << ": min_pairs";
+  Settings defaults;
+  for (const auto& o : info.options) {
+    EXPECT_FALSE(o.doc.empty()) << m << "." << o.name;
+    defaults.push_back(set(o.name, o.default_value));
+  }
+  const PointMethod built = make_point_method(m, defaults);  // the listed defaults are accepted as settings
+  EXPECT_EQ(built.name(), m);
+  EXPECT_EQ(built.min_pairs(), info.extra);
+  EXPECT_EQ(built.option_values().size(), info.options.size());
+  for (const auto& o : info.options) EXPECT_EQ(built.option_values().at(o.name), o.default_value) << m << "." << o.name;
+  EXPECT_THROW(make_point_method(m, {set("no_such_option", "1")}), InputError);
+}
+
+TEST_P(EveryPointMethod, CollinearPointsAreRefusedNamingTheLine) {
+  const std::string m = GetParam();
+  auto s = synthetic(6, 0.0, 0, 10);
+  for (Eigen::Index i = 0; i < s.pairs.camera.cols(); ++i)
+    s.pairs.camera.col(i) = Eigen::Vector3d(0.1, 0.0, 0.8) + 0.05 * static_cast<double>(i) * Eigen::Vector3d(1, 0, 0.1);
+  s.pairs.base = camera_truth() * s.pairs.camera;
+  try {
+    calibrate_points(s.pairs, request(m));
+    FAIL() << m;
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("collinear")) << m;
+    EXPECT_THAT(e.what(), HasSubstr("camera x")) << m;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryPointMethod, ::testing::ValuesIn(kMethods),
+                         [](const auto& tp) { return param_name(tp.param); });
 
 TEST(PointMethods, RegistryListsEveryMethodWithOptions) {
   const auto list = point_methods();
@@ -44,7 +91,7 @@ TEST(PointMethods, RegistryListsEveryMethodWithOptions) {
     EXPECT_FALSE(m.summary.empty());
     for (const auto& o : m.options) EXPECT_FALSE(o.doc.empty()) << m.name << "." << o.name;
   }
-  EXPECT_EQ(names, kMethods);
+  EXPECT_EQ(names, (std::vector<std::string>{"affine-ls", "rigid-svd", "ceres", "ipopt", "nlopt"}));
   const auto ceres = std::find_if(list.begin(), list.end(), [](const auto& m) { return m.name == "ceres"; });
   ASSERT_NE(ceres, list.end());
   EXPECT_EQ(ceres->options.front().name, "loss");
@@ -143,22 +190,6 @@ TEST(PointMethods, AffineLsNeedsFourNonCoplanarPairs) {
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_THAT(r.warnings.front(), HasSubstr("nearly coplanar"));
   EXPECT_THAT(r.warnings.front(), HasSubstr("camera z"));
-}
-
-TEST(PointMethods, CollinearPointsAreRefusedNamingTheLine) {
-  auto s = synthetic(6, 0.0, 0, 10);
-  for (Eigen::Index i = 0; i < s.pairs.camera.cols(); ++i)
-    s.pairs.camera.col(i) = Eigen::Vector3d(0.1, 0.0, 0.8) + 0.05 * static_cast<double>(i) * Eigen::Vector3d(1, 0, 0.1);
-  s.pairs.base = camera_truth() * s.pairs.camera;
-  for (const auto& m : kMethods) {
-    try {
-      calibrate_points(s.pairs, request(m));
-      FAIL() << m;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("collinear")) << m;
-      EXPECT_THAT(e.what(), HasSubstr("camera x")) << m;
-    }
-  }
 }
 
 TEST(PointMethods, NearlyCollinearPointsAreAcceptedWithAWarning) {
@@ -267,6 +298,33 @@ TEST(PointMethodRegistry, UnknownNamesAndOptionsAreInputErrors) {
   const PointMethod m = make_point_method("ceres", {set("loss", "huber"), set("loss_scale_m", "0.004")});
   EXPECT_EQ(m.option_values().at("loss"), "huber");
   EXPECT_EQ(m.option_values().at("loss_scale_m"), "0.004");
+  // The location of an unknown name is the caller's (no flag name in the library), with a did-you-mean.
+  try {
+    make_point_method("rigid-sdv", {}, {"command line", 0, "--method"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "--method");
+    EXPECT_THAT(e.what(), HasSubstr("did you mean 'rigid-svd'?"));
+  }
+  try {
+    make_point_method("svd");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "method");
+    EXPECT_EQ(e.where().file, "");
+  }
+}
+
+// "A method built directly from its options struct is validated too."
+TEST(PointMethodRegistry, AMethodBuiltDirectlyFromBadOptionsThrows) {
+  EXPECT_THROW(static_cast<void>(CeresSe3(CeresSe3::Options{.loss = "tukey"})), InputError);
+  EXPECT_THROW(static_cast<void>(CeresSe3(CeresSe3::Options{.loss_scale_m = -0.01})), InputError);
+  EXPECT_THROW(static_cast<void>(CeresSe3(CeresSe3::Options{.sigma_z_m = 0.004})), InputError);  // validate(): all three
+  EXPECT_THROW(static_cast<void>(IpoptOrthogonal(IpoptOrthogonal::Options{.max_iter = 0})), InputError);
+  EXPECT_THROW(static_cast<void>(NloptOrthogonal(NloptOrthogonal::Options{.algorithm = "cobyla"})), InputError);
+  EXPECT_NO_THROW(static_cast<void>(CeresSe3(CeresSe3::Options{.sigma_x_m = 0.001, .sigma_y_m = 0.001, .sigma_z_m = 0.004})));
+  const PointMethod direct(RigidSvd(RigidSvd::Options{}));
+  EXPECT_LT((direct.fit(synthetic(2, 0.0).pairs).t - camera_truth().translation()).norm(), 1e-9);
 }
 
 }  // namespace

@@ -177,7 +177,63 @@ TEST(RobotYaml, UnknownRobotNameListsTheShippedOnes) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("aubo_i5, aubo_i5_zhang2024, rocr6"));
-    EXPECT_EQ(e.where().key, "--robot");
+    EXPECT_EQ(e.where().key, "robot");  // the library names no command-line flag
+  }
+  // The caller says where the name came from (a descriptor key, a command-line option).
+  try {
+    load_robot("aubo_i7", {"study.yaml", 4, "scene.robot"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "study.yaml");
+    EXPECT_EQ(e.where().line, 4);
+    EXPECT_EQ(e.where().key, "scene.robot");
+  }
+}
+
+std::vector<double> row_major(const Eigen::Isometry3d& t) {
+  std::vector<double> v;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v.push_back(t.matrix()(r, c));
+  return v;
+}
+
+TEST(PoseFromRowMajor, AProperTransformIsReadBack) {
+  const Eigen::Isometry3d t = pose_from_xyz_rpy({0.3, -0.2, 0.5}, {0.1, -0.7, 2.0});
+  EXPECT_TRUE(poses_near(pose_from_row_major(row_major(t), {"command line", 0, "--pose"}), t, 1e-15));
+}
+
+TEST(PoseFromRowMajor, BadPosesAreInputErrorsAtTheGivenLocation) {
+  const InputError::Where where{"command line", 0, "--pose"};
+  const Eigen::Isometry3d t = pose_from_xyz_rpy({0.3, -0.2, 0.5}, {0.1, -0.7, 2.0});
+  auto expect_refused = [&](std::vector<double> v, const std::string& what) {
+    try {
+      pose_from_row_major(v, where);
+      FAIL() << what;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "command line");
+      EXPECT_EQ(e.where().key, "--pose");
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(what));
+    }
+  };
+  std::vector<double> scaled = row_major(t);
+  for (int k : {0, 1, 2}) scaled[static_cast<std::size_t>(k)] *= 1.01;  // not orthonormal
+  expect_refused(scaled, "not a rotation");
+  std::vector<double> mirrored = row_major(t);
+  for (int k : {0, 4, 8}) mirrored[static_cast<std::size_t>(k)] *= -1;  // det -1
+  expect_refused(mirrored, "not a rotation");
+  std::vector<double> last = row_major(t);
+  last[14] = 0.5;
+  expect_refused(last, "last row");
+  expect_refused(std::vector<double>(12, 0.0), "4x4");
+  std::vector<double> nan = row_major(t);
+  nan[3] = std::nan("");
+  expect_refused(nan, "non-finite");
+  // Without a location the key names the pose, not a flag.
+  try {
+    pose_from_row_major(last);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "pose");
   }
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -109,6 +110,24 @@ inline ::testing::AssertionResult same_result(const solvers::SolverResult& a, co
 inline solvers::SolverResult run_builtin(const std::string& name, const SequencingProblem& p, std::uint64_t seed,
                                          const Settings& settings = {}, const solvers::Budget& budget = {}) {
   return solvers::run_solver(solvers::SolverRegistry::builtin(), name, settings, p, budget, seed);
+}
+
+/// Names of the built-in solvers whose registry entry satisfies `keep` (all when none), in registration order:
+/// property tests iterate these, so a newly registered solver cannot skip them.
+inline std::vector<std::string> builtin_solvers(bool (*keep)(const solvers::SolverInfo&) = nullptr) {
+  std::vector<std::string> out;
+  for (const auto& info : solvers::SolverRegistry::builtin().list())
+    if (!keep || keep(info)) out.push_back(info.name);
+  return out;
+}
+inline bool is_exact(const solvers::SolverInfo& info) { return info.capabilities.exact; }
+inline bool is_heuristic(const solvers::SolverInfo& info) { return !info.capabilities.exact; }
+
+/// A gtest parameter name for a registry name ("aco-pso" -> "aco_pso", "2opt" -> "s2opt").
+inline std::string param_name(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) ? "s" + s : s;
 }
 
 /// Settings from "key=value" strings (where = option key, for error messages).

@@ -66,7 +66,13 @@ TEST_P(ExactVsBruteForce, EqualsEnumerationOnEveryRule) {
   EXPECT_GT(checked, 200);
 }
 
-INSTANTIATE_TEST_SUITE_P(Exact, ExactVsBruteForce, ::testing::Values("held-karp", "bnb"));
+// Every registered exact solver: a newly registered one is held to the brute-force optimum too.
+INSTANTIATE_TEST_SUITE_P(Exact, ExactVsBruteForce, ::testing::ValuesIn(test::builtin_solvers(test::is_exact)),
+                         [](const auto& tp) { return test::param_name(tp.param); });
+
+TEST(Exact, TheShippedExactSolversAreRegisteredAsExact) {
+  EXPECT_EQ(test::builtin_solvers(test::is_exact), (std::vector<std::string>{"held-karp", "bnb"}));
+}
 
 TEST(HeldKarp, AgreesWithBnbOnMediumInstances) {
   for (bool symmetric : {true, false})

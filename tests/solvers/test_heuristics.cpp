@@ -24,7 +24,8 @@ using test::run_builtin;
 using test::same_result;
 using test::settings_of;
 
-const std::vector<std::string> kHeuristics{"random", "nearest", "sa", "aco-pso", "2opt", "oropt", "ls"};
+// Every registered solver that is not exact: a newly registered heuristic runs the property sweep below too.
+const std::vector<std::string> kHeuristics = test::builtin_solvers(test::is_heuristic);
 
 /// Settings that keep the property sweep fast while exercising every code path.
 Settings sweep_settings(const std::string& name) {
@@ -38,11 +39,17 @@ class HeuristicProperties : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(HeuristicProperties, ValidReproducibleRoutesUnderEveryRule) {
   const std::string name = GetParam();
+  const bool asymmetric_ok = SolverRegistry::builtin().info(name).capabilities.asymmetric;
   int problems = 0;
   for (std::size_t n : {1u, 2u, 3u, 10u, 50u})
     for (bool sym : {true, false})
       for (const auto& rules : all_route_rules(n)) {
         const SequencingProblem p = random_problem(n, sym, rules, 31 * n + (sym ? 0 : 7));
+        if (!sym && !asymmetric_ok) {  // a symmetric-only solver must refuse, not misread, asymmetric costs
+          EXPECT_THROW(run_builtin(name, p, 11, sweep_settings(name)), InputError) << name << " on " << p.name;
+          ++problems;
+          continue;
+        }
         const SolverResult a = run_builtin(name, p, 11, sweep_settings(name));
         const SolverResult b = run_builtin(name, p, 11, sweep_settings(name));
         ASSERT_TRUE(is_valid_result(p, a)) << name;
@@ -62,16 +69,13 @@ TEST_P(HeuristicProperties, ValidReproducibleRoutesUnderEveryRule) {
   EXPECT_EQ(problems, 2 * (4 + 4 * 7));
 }
 
-INSTANTIATE_TEST_SUITE_P(Heuristics, HeuristicProperties, ::testing::ValuesIn(kHeuristics), [](const auto& tp) {
-  std::string s = tp.param;
-  for (char& ch : s)
-    if (ch == '-') ch = '_';
-  return s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) ? "s" + s : s;
-});
+INSTANTIATE_TEST_SUITE_P(Heuristics, HeuristicProperties, ::testing::ValuesIn(kHeuristics),
+                         [](const auto& tp) { return test::param_name(tp.param); });
 
 TEST(Heuristics, AreRegisteredWithTheirOptions) {
   const auto& reg = SolverRegistry::builtin();
-  for (const auto& name : kHeuristics) {
+  // The heuristics of the papers and the local searches, all accepting asymmetric costs (heuristics.hpp).
+  for (const char* name : {"random", "nearest", "sa", "aco-pso", "2opt", "oropt", "ls"}) {
     const SolverInfo& info = reg.info(name);
     EXPECT_TRUE(info.capabilities.asymmetric) << name;
     EXPECT_FALSE(info.capabilities.exact) << name;

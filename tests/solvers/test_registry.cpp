@@ -1,7 +1,12 @@
 // The plugin interface itself: registration, option validation, capability refusal, failures recorded.
 #include <gmock/gmock.h>
 
+#include <functional>
+#include <set>
+
 #include "pickopt/core/errors.hpp"
+#include "pickopt/solvers/exact.hpp"
+#include "pickopt/solvers/heuristics.hpp"
 #include "pickopt/solvers/solver.hpp"
 #include "solver_properties.hpp"
 
@@ -32,7 +37,7 @@ class ToySolver final : public Solver {
   static constexpr const char* kName = "toy";
   static constexpr const char* kSummary = "identity route (test only)";
   static Capabilities capabilities() { return {false, false, false}; }
-  explicit ToySolver(Options o) : o_(o) {}
+  explicit ToySolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng&) const override {
     if (o_.fail) throw std::runtime_error("boom");
     Progress progress(budget);
@@ -70,8 +75,22 @@ TEST(SolverRegistry, UnknownSolverAndOptionErrorsNameKeyValueAndAllowed) {
     r.create("toys");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("unknown solver"));
-    EXPECT_THAT(e.what(), HasSubstr("toy"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown solver; did you mean 'toy'?"));
+    EXPECT_EQ(e.allowed(), "toy");
+    EXPECT_EQ(e.where().key, "solver");  // no flag name: the caller says where the name came from
+  }
+  // The location of the name is the caller's: a descriptor line, a command-line option.
+  for (const InputError::Where& w : {InputError::Where{"study.yaml", 12, "entries[1].solver"}, InputError::Where{"command line", 0, "--solver"}}) {
+    try {
+      r.info("tabu", w);
+      FAIL();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, w.file);
+      EXPECT_EQ(e.where().line, w.line);
+      EXPECT_EQ(e.where().key, w.key);
+    }
+    EXPECT_THROW(r.create("tabu", {}, w), InputError);
+    EXPECT_THROW(run_solver(r, "tabu", {}, matrix_problem(true), {}, 1, 0, w), InputError);
   }
   try {
     r.create("toy", {{"scale", "11", {"run.yaml", 7, "scale"}}});
@@ -118,6 +137,109 @@ TEST(SolverRegistry, BuiltinHasEveryIssueSolverAndTheAsymmetricOnesAcceptAsymmet
   EXPECT_TRUE(r.info("bnb").capabilities.exact);
   EXPECT_TRUE(r.info("held-karp").capabilities.exact);
 }
+
+// A solver that declares no capabilities(): it gets the defaults.
+struct PlainSolver final : Solver {
+  static constexpr const char* kName = "plain";
+  static constexpr const char* kSummary = "no capabilities declared";
+  using Options = ToyOptions;
+  explicit PlainSolver(Options o) : o_(validated(std::move(o))) {}
+  SolverResult solve(const SequencingProblem& p, const Budget& b, Rng& rng) const override { return ToySolver(o_).solve(p, b, rng); }
+  Options o_;
+};
+
+TEST(SolverRegistry, CapabilitiesAreDetectedAndDefaultWhenNotDeclared) {
+  SolverRegistry r;
+  r.add<PlainSolver>();
+  r.add<ToySolver>();
+  EXPECT_TRUE(r.info("plain").capabilities.asymmetric);
+  EXPECT_FALSE(r.info("plain").capabilities.exact);
+  EXPECT_FALSE(r.info("toy").capabilities.asymmetric);
+  EXPECT_EQ(r.names(), "plain, toy");
+  EXPECT_EQ(r.list().size(), 2u);
+  EXPECT_EQ(r.registry().info("toy").extra.asymmetric, false);  // the underlying pickopt::Registry
+}
+
+// "A solver built directly from its options struct is validated too": not only the registry path refuses.
+TEST(SolverOptions, ASolverBuiltDirectlyFromBadOptionsThrows) {
+  auto key_of = [](const std::function<void()>& build) {
+    try {
+      build();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "option") << e.what();
+      return e.where().key;
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(key_of([] { static_cast<void>(SaSolver(SaOptions{.alpha = 1.5})); }), "alpha");
+  EXPECT_EQ(key_of([] { static_cast<void>(SaSolver(SaOptions{.M = 0})); }), "M");
+  EXPECT_EQ(key_of([] { static_cast<void>(SaSolver(SaOptions{.Ts = 1, .Tf = 2})); }), "Ts");  // validate(): Ts > Tf
+  EXPECT_EQ(key_of([] { static_cast<void>(SaSolver(SaOptions{.polish = "3opt"})); }), "polish");
+  EXPECT_EQ(key_of([] { static_cast<void>(SaSolver(SaOptions{.p_insertion = 0, .p_exchange = 0, .p_reversal = 0})); }), "p_insertion");
+  EXPECT_EQ(key_of([] { static_cast<void>(RandomSolver(RandomOptions{.samples = 0})); }), "samples");
+  EXPECT_EQ(key_of([] { static_cast<void>(NearestSolver(NearestOptions{.starts = -1})); }), "starts");
+  EXPECT_EQ(key_of([] { static_cast<void>(AcoPsoSolver(AcoPsoOptions{.rho = 0})); }), "rho");
+  EXPECT_EQ(key_of([] { static_cast<void>(LsSolver(LocalSearchOptions{.neighbours = 0})); }), "neighbours");
+  EXPECT_EQ(key_of([] { static_cast<void>(TwoOptSolver(LocalSearchOptions{.init = "greedy"})); }), "init");
+  EXPECT_EQ(key_of([] { static_cast<void>(HeldKarpSolver(HeldKarpOptions{.max_n = 31})); }), "max_n");
+  EXPECT_EQ(key_of([] { static_cast<void>(BranchAndBoundSolver(BranchAndBoundOptions{.branching = "widest"})); }), "branching");
+  EXPECT_EQ(key_of([] { static_cast<void>(BranchAndBoundSolver(BranchAndBoundOptions{.default_time_s = -1})); }), "default_time_s");
+  EXPECT_EQ(key_of([] { static_cast<void>(ToySolver(ToyOptions{.scale = 0})); }), "scale");
+  // The defaults and good values build.
+  const SequencingProblem p = matrix_problem(true);
+  Rng rng(1, 0);
+  EXPECT_TRUE(test::is_valid_result(p, SaSolver(SaOptions{.M = 10}).solve(p, {}, rng)));
+  EXPECT_TRUE(test::is_valid_result(p, HeldKarpSolver(HeldKarpOptions{}).solve(p, {}, rng)));
+}
+
+// ---- every registered solver ---------------------------------------------------------------------------------
+// Properties each entry of the built-in registry must have; the list comes from the registry, so a newly
+// registered solver cannot skip them.
+
+class EveryBuiltinSolver : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryBuiltinSolver, DeclaresEachOptionOnceWithDocAndADefaultInRange) {
+  const std::string name = GetParam();
+  const SolverInfo& info = SolverRegistry::builtin().info(name);
+  EXPECT_FALSE(info.summary.empty());
+  std::set<std::string> seen;
+  Settings defaults;
+  for (const auto& o : info.options) {
+    EXPECT_TRUE(seen.insert(o.name).second) << name << "." << o.name << " declared twice";
+    EXPECT_FALSE(o.doc.empty()) << name << "." << o.name;
+    EXPECT_FALSE(o.allowed.empty()) << name << "." << o.name;
+    EXPECT_TRUE(o.type == "real" || o.type == "integer" || o.type == "bool" || o.type == "choice") << o.type;
+    defaults.push_back({o.name, o.default_value, {"option", 0, o.name}});
+    // Round trip: the listed default, given back as a setting, is accepted.
+    EXPECT_NO_THROW(SolverRegistry::builtin().create(name, {defaults.back()})) << name << "." << o.name << "=" << o.default_value;
+  }
+  EXPECT_NO_THROW(SolverRegistry::builtin().create(name));
+  EXPECT_NO_THROW(SolverRegistry::builtin().create(name, defaults)) << name;
+  EXPECT_THROW(SolverRegistry::builtin().create(name, {{"no_such_option", "1", {"option", 0, "no_such_option"}}}), InputError);
+}
+
+TEST_P(EveryBuiltinSolver, ValidReproducibleRoutesUnderEveryRule) {
+  const std::string name = GetParam();
+  const SolverInfo& info = SolverRegistry::builtin().info(name);
+  for (std::size_t n : {1u, 2u, 3u, 7u})
+    for (bool sym : {true, false})
+      for (const auto& rules : test::all_route_rules(n)) {
+        const SequencingProblem p = test::random_problem(n, sym, rules, 17 * n + (sym ? 1 : 2));
+        if (!sym && !info.capabilities.asymmetric) {
+          EXPECT_THROW(test::run_builtin(name, p, 5), InputError) << name << " on " << p.name;
+          continue;
+        }
+        const SolverResult a = test::run_builtin(name, p, 5), b = test::run_builtin(name, p, 5);
+        ASSERT_TRUE(test::is_valid_result(p, a)) << name;
+        EXPECT_TRUE(test::same_result(a, b)) << name << " on " << p.name;
+        if (info.capabilities.exact) {
+          EXPECT_TRUE(a.proven_optimal) << name << " on " << p.name;
+        }
+      }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryBuiltinSolver, ::testing::ValuesIn(test::builtin_solvers()),
+                         [](const auto& tp) { return test::param_name(tp.param); });
 
 TEST(Progress, BudgetStopsAndTraceRecordsImprovements) {
   Budget b;

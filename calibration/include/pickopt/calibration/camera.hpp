@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "pickopt/calibration/point_pairs.hpp"
+
 namespace pickopt::calibration {
 
 /// Brown–Conrady coefficients in OpenCV/RealSense order (k1, k2, p1, p2, k3); all zero = no distortion.
@@ -39,6 +41,11 @@ Eigen::Vector2d project(const CameraIntrinsics& k, const Eigen::Vector3d& camera
 /// Pixel (u, v) + depth (z, metres) -> camera point. Throws InfeasibleError when depth <= 0 or the inverse
 /// distortion does not converge (a pixel beyond the fold of a strongly distorting model).
 Eigen::Vector3d deproject(const CameraIntrinsics& k, const Eigen::Vector2d& pixel, double depth_m);
+
+/// The rows of a user's file as camera points: cx,cy,cz rows as they are; u,v,depth rows deprojected with `k`.
+/// A pixel outside the image (0 <= u <= width, 0 <= v <= height) or one deproject() refuses is an InputError at
+/// the row's location (rows.source, its line, key "u,v" resp. "u,v,depth").
+Eigen::Matrix3Xd camera_points(const CameraRows& rows, const CameraIntrinsics& k);
 
 /// Check the numbers (sizes > 0, focal lengths > 0, all finite); throws InputError naming `source`.
 void validate_intrinsics(const CameraIntrinsics& k, const std::string& source);

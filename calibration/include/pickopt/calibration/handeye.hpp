@@ -12,8 +12,9 @@
 //   eye-to-hand:  A_i = flange_in_base_i^-1,       B_i = marker_in_camera_i^-1
 // so that Z_i = A_i X B_i^-1 is "the fixed transform implied by pair i" and must be the same for every pair.
 //
-// Methods are registered by name (handeye_methods()); each declares its options once with OptionTable, and
-// the pipeline around them (inlier mask, refit, spreads) is shared. See handeye_methods.hpp for the methods.
+// Methods are registered by name (handeye_method_registry(), the one registry convention of core/registry.hpp);
+// each declares its options once with OptionTable, and the pipeline around them (inlier mask, refit, spreads) is
+// shared. See handeye_methods.hpp for the methods.
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
@@ -22,6 +23,7 @@
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/options.hpp"
+#include "pickopt/core/registry.hpp"
 
 namespace pickopt::calibration {
 
@@ -54,6 +56,7 @@ struct HandEyeEstimate {
 };
 
 /// A hand–eye method: one required call. `use[i]` says whether pair i may be used (at least 3 are).
+/// The methods of handeye_methods.hpp derive from HandEyeMethodOf<M>, which supplies option_values().
 class HandEyeMethod {
  public:
   virtual ~HandEyeMethod() = default;
@@ -61,6 +64,11 @@ class HandEyeMethod {
   /// Option values as key -> text (for result rows).
   virtual std::map<std::string, std::string> option_values() const = 0;
 };
+
+/// The hand-eye methods by name.
+using HandEyeMethodRegistry = Registry<std::unique_ptr<HandEyeMethod>>;
+/// The registered methods, in registration order: tsai, park, daniilidis, shah, ceres (handeye_core.cpp).
+const HandEyeMethodRegistry& handeye_method_registry();
 
 struct HandEyeMethodInfo {
   std::string name;
@@ -70,8 +78,10 @@ struct HandEyeMethodInfo {
 
 /// The registered methods: tsai, park, daniilidis, shah, ceres.
 std::vector<HandEyeMethodInfo> handeye_methods();
-/// Build a method by name with `--set` style settings; unknown names/keys/values throw InputError.
-std::unique_ptr<HandEyeMethod> make_handeye_method(const std::string& name, const Settings& settings);
+/// Build a method by name with key=value settings. An unknown name is an InputError at `where` (the location of the
+/// name) listing the registered ones; unknown keys and bad values are InputErrors at the setting's location.
+std::unique_ptr<HandEyeMethod> make_handeye_method(const std::string& name, const Settings& settings = {},
+                                                   const InputError::Where& where = {"", 0, "method"});
 
 /// Options of the pipeline shared by every method (inlier mask and refit).
 struct HandEyeOptions {
@@ -104,9 +114,10 @@ struct HandEyeResult {
 };
 
 /// Settings may hold pipeline keys (handeye_options_table) and method keys; unknown keys throw InputError.
+/// An unknown method is an InputError at `method_where` (the location of the name).
 /// Fewer than 3 pairs throws InputError; degenerate motion (e.g. all rotations about one axis) InfeasibleError.
 HandEyeResult calibrate_handeye(const std::vector<PosePair>& pairs, HandEyeSetup setup, const std::string& method,
-                                const Settings& settings = {});
+                                const Settings& settings = {}, const InputError::Where& method_where = {"", 0, "method"});
 
 /// Per-pair deviations of the implied fixed transform from Z (degrees, metres); see HandEyeResult.
 void handeye_deviations(const HandEyeProblem& problem, const Eigen::Isometry3d& X, const Eigen::Isometry3d& Z,

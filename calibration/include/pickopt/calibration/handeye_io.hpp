@@ -13,7 +13,7 @@
 //    - one row per pair, header required, columns in any order:
 //        [t,]fx,fy,fz,fqx,fqy,fqz,fqw,mx,my,mz,mqx,mqy,mqz,mqw
 //      f* = flange pose in the base frame, m* = marker pose in the camera frame, t = optional timestamp (ignored);
-//    - two streams (robot file + camera file, given as --poses and --poses2), each with the header
+//    - two streams (robot file + camera file), each with the header
 //        t,x,y,z,qx,qy,qz,qw   (t optional; without a header 8 columns are read in this order, 7 as x..qw)
 //      rows are paired by order (row k of one file with row k of the other), so both need the same row count.
 // Detection: .json -> MoveIt, .yml/.yaml -> OpenCV YAML, .csv/.txt -> CSV; otherwise by content ('[' -> JSON,
@@ -30,12 +30,16 @@ enum class PoseFileFormat { MoveItJson, OpenCvYaml, Csv };
 PoseFileFormat detect_pose_file_format(const std::string& path);
 
 /// Read pairs from one file, or from a robot stream and a camera stream (CSV only) when `camera_stream` is given.
-std::vector<PosePair> read_pose_pairs(const std::string& path, const std::string& camera_stream = {});
+/// `camera_stream_where` is where the caller takes the camera stream from (e.g. a command-line option): its key is
+/// named in the hints of stream errors (a lone stream, a second file with a non-CSV first one).
+std::vector<PosePair> read_pose_pairs(const std::string& path, const std::string& camera_stream = {},
+                                      const InputError::Where& camera_stream_where = {});
 
 std::vector<PosePair> read_moveit_pose_samples(const std::string& path);
 std::vector<PosePair> read_opencv_pose_pairs(const std::string& path);
-std::vector<PosePair> read_csv_pose_pairs(const std::string& path);
-std::vector<PosePair> read_csv_pose_streams(const std::string& robot_path, const std::string& camera_path);
+std::vector<PosePair> read_csv_pose_pairs(const std::string& path, const InputError::Where& camera_stream_where = {});
+std::vector<PosePair> read_csv_pose_streams(const std::string& robot_path, const std::string& camera_path,
+                                            const InputError::Where& camera_stream_where = {});
 
 /// One 4x4 `!!opencv-matrix` node `key` of an OpenCV FileStorage YAML file (e.g. camodocal's CalibratedTransform.yml).
 Eigen::Isometry3d read_opencv_transform(const std::string& path, const std::string& key);

@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/errors.hpp"
 #include "pickopt/core/rng.hpp"
 
 namespace pickopt::calibration {
 
 enum class LengthUnit { Metre, Millimetre };
-/// "m" or "mm"; anything else throws InputError naming `option`.
-LengthUnit parse_length_unit(const std::string& text, const std::string& option = "--units");
+/// "m" or "mm"; anything else is an InputError at `where` (where the unit was given).
+LengthUnit parse_length_unit(const std::string& text, const InputError::Where& where = {"", 0, "units"});
 
 /// n correspondences p_base = R p_cam + t; one column per pair, metres.
 struct PointPairs {
@@ -35,10 +36,12 @@ struct PointPairs {
 /// '#' are skipped. `unit` is the unit of all six columns (mm values are divided by 1000).
 /// Errors (InputError with file and line): wrong column count, non-numeric cells, NaN/Inf, fewer than 3
 /// pairs, unknown header names, and mixed units (camera and base distances differing by ~1000x, or values
-/// that look like the other unit), with a hint about --units.
-PointPairs parse_point_pairs(const std::string& csv_text, const std::string& source, LengthUnit unit);
+/// that look like the other unit), with a hint naming `units_where.key`, where the caller lets the unit be set.
+PointPairs parse_point_pairs(const std::string& csv_text, const std::string& source, LengthUnit unit,
+                             const InputError::Where& units_where = {"", 0, "units"});
 /// Read a point-pair CSV file.
-PointPairs read_point_pairs(const std::string& path, LengthUnit unit);
+PointPairs read_point_pairs(const std::string& path, LengthUnit unit,
+                            const InputError::Where& units_where = {"", 0, "units"});
 
 /// Rows to transform to the base frame: camera points (cx,cy,cz) or pixel + depth (u,v,depth).
 struct CameraRows {

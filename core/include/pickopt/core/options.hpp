@@ -117,6 +117,13 @@ class OptionTable {
       e->set(obj, s.value, s.where);
     }
   }
+  /// Check every field of `obj` against its declaration (range, choices), as if each current value had been
+  /// given as a setting: for a struct filled in code rather than from settings. Errors name the option at
+  /// {"option", 0, name}.
+  void check(const T& obj) const {
+    T scratch = obj;
+    for (const auto& e : entries_) e.set(scratch, e.get(obj), InputError::Where{"option", 0, e.name});
+  }
   std::vector<OptionInfo> describe(const T& defaults = T{}) const {
     std::vector<OptionInfo> out;
     for (const auto& e : entries_) out.push_back({e.name, e.type, e.get(defaults), e.allowed, e.doc});
@@ -161,5 +168,15 @@ class OptionTable {
   }
   std::vector<Entry> entries_;
 };
+
+/// `options` checked as if they had come from settings: each field against Options::table() (range, choices),
+/// then the cross-field rules of Options::validate() when it declares them. Every constructor taking an options
+/// struct passes it through here, so a solver or method built directly from bad options throws InputError too.
+template <class Options>
+Options validated(Options options) {
+  Options::table().check(options);
+  if constexpr (requires(const Options& o) { o.validate(); }) options.validate();
+  return options;
+}
 
 }  // namespace pickopt

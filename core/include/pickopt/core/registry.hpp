@@ -9,7 +9,8 @@
 //     static const OptionTable<Options>& table();   // every option declared once: type, bounds, doc
 //     void validate() const;                        // optional: rules between options (InputError)
 //   };
-//   explicit T(Options);                     // T validates its options here too when built directly
+//   explicit T(Options);                     // T validates its options here too when built directly,
+//                                            // through pickopt::validated() (options.hpp)
 // and one registration line `registry.add<T>(extra)`. Extra is what a kind lists beyond name, summary and
 // options (a solver's capabilities, a method's minimum number of pairs).
 //
@@ -62,8 +63,10 @@ class Registry {
   };
   using Factory = std::function<Product(const Settings&)>;
 
-  /// `kind` names the things registered, for messages: "solver", "point-pair method", "task".
-  explicit Registry(std::string kind) : kind_(std::move(kind)) {}
+  /// `kind` names the things registered, for messages: "solver", "point-pair method", "task"; `separator` joins
+  /// the names listed as allowed when a name is unknown.
+  explicit Registry(std::string kind, std::string separator = ", ")
+      : kind_(std::move(kind)), separator_(std::move(separator)) {}
 
   /// Register by hand. A name registered twice is a programming error (std::logic_error).
   void add(Info info, Factory factory) {
@@ -106,10 +109,10 @@ class Registry {
     for (const auto& e : entries_) out.push_back(e.info.name);
     return out;
   }
-  /// "a, b, c" in registration order.
+  /// "a, b, c" (or joined by the separator given) in registration order.
   std::string names() const {
     std::string s;
-    for (const auto& e : entries_) s += (s.empty() ? "" : ", ") + e.info.name;
+    for (const auto& e : entries_) s += (s.empty() ? "" : separator_) + e.info.name;
     return s;
   }
   const std::string& kind() const { return kind_; }
@@ -133,6 +136,7 @@ class Registry {
   }
 
   std::string kind_;
+  std::string separator_;
   std::vector<Entry> entries_;
 };
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/errors.hpp"
+
 namespace pickopt {
 
 enum class DhConvention { Modified, Standard };
@@ -85,5 +87,9 @@ bool within_limits(const RobotModel& robot, const JointVector& q, double tol = 1
 
 /// Build an Isometry from xyz (m) and roll-pitch-yaw (rad, URDF convention: R = Rz(y) Ry(p) Rx(r)).
 Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+/// A pose given by a user as 16 numbers, a row-major 4x4 homogeneous transform (metres). The 3x3 block must be a
+/// proper rotation (orthonormal, det +1) to 1e-6 and the last row 0,0,0,1 to 1e-9; otherwise, or for another count
+/// or a non-finite entry, an InputError at `where` (where the pose was given).
+Eigen::Isometry3d pose_from_row_major(const std::vector<double>& values, const InputError::Where& where = {"", 0, "pose"});
 
 }  // namespace pickopt

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "pickopt/core/errors.hpp"
 #include "pickopt/core/robot.hpp"
 
 namespace pickopt {
@@ -14,8 +15,9 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
 RobotModel load_robot_file(const std::string& path);
 /// Names of the shipped (embedded) robot descriptions, sorted.
 std::vector<std::string> shipped_robot_names();
-/// A shipped robot by name, or a robot YAML file path; unknown names throw InputError listing the choices.
-RobotModel load_robot(const std::string& name_or_path);
+/// A shipped robot by name, or a robot YAML file path; an unknown name is an InputError at `where` (the location
+/// of the name: a descriptor key, a command-line option) listing the choices.
+RobotModel load_robot(const std::string& name_or_path, const InputError::Where& where = {"", 0, "robot"});
 
 /// Load the serial chain of a URDF between two named links (e.g. "aubo_base" -> "wrist3_Link").
 /// Revolute and continuous joints become chain joints; fixed joints are folded into the transforms.

@@ -25,7 +25,7 @@ class HeldKarpSolver final : public Solver {
   static constexpr const char* kSummary = "exact dynamic programming over subsets (Held & Karp 1962), n <= max_n";
   static Capabilities capabilities() { return {true, false, true}; }
   using Options = HeldKarpOptions;
-  explicit HeldKarpSolver(Options options) : options_(options) {}
+  explicit HeldKarpSolver(Options options) : options_(validated(std::move(options))) {}
   SolverResult solve(const SequencingProblem& problem, const Budget& budget, Rng& rng) const override;
   /// Number of dp entries (2^m * m, m = nodes besides a fixed origin) and bytes for a problem.
   static double table_entries(const SequencingProblem& problem);
@@ -54,7 +54,7 @@ class BranchAndBoundSolver final : public Solver {
       "exact branch and bound: Held-Karp 1-tree bounds; asymmetric: assignment or 2n-transform 1-tree bounds; gap on a limit";
   static Capabilities capabilities() { return {true, true, true}; }
   using Options = BranchAndBoundOptions;
-  explicit BranchAndBoundSolver(Options options) : options_(std::move(options)) {}
+  explicit BranchAndBoundSolver(Options options) : options_(validated(std::move(options))) {}
   SolverResult solve(const SequencingProblem& problem, const Budget& budget, Rng& rng) const override;
 
  private:

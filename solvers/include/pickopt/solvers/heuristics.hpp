@@ -27,7 +27,7 @@ class RandomSolver final : public Solver {
   static constexpr const char* kSummary = "random traversal (the papers' baseline): best of `samples` random routes";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
   using Options = RandomOptions;
-  explicit RandomSolver(Options o) : o_(o) {}
+  explicit RandomSolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
 
  private:
@@ -51,7 +51,7 @@ class NearestSolver final : public Solver {
   static constexpr const char* kSummary = "nearest neighbour from the start (best over start nodes when free)";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = false, .exact = false}; }
   using Options = NearestOptions;
-  explicit NearestSolver(Options o) : o_(o) {}
+  explicit NearestSolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
 
  private:
@@ -87,7 +87,7 @@ class SaSolver final : public Solver {
       "simulated annealing of Zhang et al. 2024 (insertion/exchange/reversal, Metropolis, geometric cooling)";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
   using Options = SaOptions;
-  explicit SaSolver(Options o) : o_(std::move(o)) {}
+  explicit SaSolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
 
  private:
@@ -129,7 +129,7 @@ class AcoPsoSolver final : public Solver {
       "hybrid ant colony / particle swarm of Ma et al. 2023 (PSO routes seed the Ant System pheromone)";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
   using Options = AcoPsoOptions;
-  explicit AcoPsoSolver(Options o) : o_(std::move(o)) {}
+  explicit AcoPsoSolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override;
 
  private:
@@ -165,7 +165,7 @@ class LocalSearchSolver final : public Solver {
   /// Deterministic at the defaults (nearest-neighbour start, no kicks); init=random or kicks > 0 use the Rng.
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
   using Options = LocalSearchOptions;
-  explicit LocalSearchSolver(Options o) : o_(std::move(o)) {}
+  explicit LocalSearchSolver(Options o) : o_(validated(std::move(o))) {}
   SolverResult solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const override {
     return solve_local_search(p, budget, rng, o_, Moves);
   }

@@ -1,19 +1,23 @@
 #pragma once
 // The plugin solver interface (STYLE.md practices 1-6): a solver is a small type with one method,
 //   SolverResult solve(const SequencingProblem&, const Budget&, Rng&) const,
-// an options struct declared once with pickopt::OptionTable, and a registration line in builtin.cpp.
+// an options struct declared once with pickopt::OptionTable, and a registration line in builtin.cpp
+// (the one registry convention of core/registry.hpp).
 // Solvers never print: they report through the result (and its convergence trace).
 #include <atomic>
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "pickopt/core/errors.hpp"
 #include "pickopt/core/options.hpp"
+#include "pickopt/core/registry.hpp"
 #include "pickopt/core/rng.hpp"
 #include "pickopt/core/sequencing.hpp"
 
@@ -101,6 +105,7 @@ class Progress {
   std::vector<TracePoint> trace_;
 };
 
+/// What `pickopt solvers` lists of one solver (Registry::Info with the capabilities under their own name).
 struct SolverInfo {
   std::string name;
   std::string summary;
@@ -108,39 +113,49 @@ struct SolverInfo {
   std::vector<OptionInfo> options;
 };
 
-/// Solvers by name (IOHexperimenter-style factory). Unknown names and options are InputErrors.
+/// Solvers by name: a pickopt::Registry<std::unique_ptr<Solver>, Capabilities> (core/registry.hpp). Unknown names
+/// are InputErrors at the location the caller gives (did-you-mean); unknown options and bad values at the setting's.
 class SolverRegistry {
  public:
-  using Factory = std::function<std::unique_ptr<Solver>(const Settings&)>;
+  using Base = Registry<std::unique_ptr<Solver>, Capabilities>;
+  using Factory = Base::Factory;
+
+  SolverRegistry() : registry_("solver") {}
+
+  /// Register by hand. A name registered twice is a programming error (std::logic_error).
   void add(SolverInfo info, Factory factory);
 
-  /// Register a solver type S with: static constexpr const char* kName, kSummary; static Capabilities
-  /// capabilities(); using Options = ...; Options has static const OptionTable<Options>& table() and
-  /// void validate() const (throws InputError for cross-field rules); S is constructible from Options.
+  /// Register a solver type S following the convention of core/registry.hpp: static constexpr const char* kName,
+  /// kSummary; struct Options (static const OptionTable<Options>& table(), optional void validate() const);
+  /// explicit S(Options). Capabilities are detected: static Capabilities capabilities() when S declares it, else
+  /// the defaults (asymmetric, stochastic, not exact).
   template <class S>
   void add() {
-    add({S::kName, S::kSummary, S::capabilities(), S::Options::table().describe()}, [](const Settings& settings) {
-      typename S::Options options;
-      S::Options::table().apply(options, settings);
-      options.validate();
-      return std::unique_ptr<Solver>(std::make_unique<S>(options));
-    });
+    Capabilities caps;
+    if constexpr (requires { S::capabilities(); }) caps = S::capabilities();
+    registry_.add<S>(caps);
+    remember(registry_.info(S::kName));
   }
 
-  std::unique_ptr<Solver> create(const std::string& name, const Settings& settings = {}) const;
-  const SolverInfo& info(const std::string& name) const;
-  std::vector<SolverInfo> list() const;
-  std::string names() const;
+  /// `where` is the location of the name (a descriptor's file:line: key, a command-line option); when empty, the
+  /// error names the key "solver".
+  std::unique_ptr<Solver> create(const std::string& name, const Settings& settings = {},
+                                 const InputError::Where& where = {}) const;
+  const SolverInfo& info(const std::string& name, const InputError::Where& where = {}) const;
+  bool contains(const std::string& name) const { return registry_.contains(name); }
+  std::vector<SolverInfo> list() const { return {infos_.begin(), infos_.end()}; }
+  /// "a, b, c" in registration order.
+  std::string names() const { return registry_.names(); }
+  std::vector<std::string> name_list() const { return registry_.name_list(); }
+  const Base& registry() const { return registry_; }
 
   /// Every solver shipped with pickopt (registered in solvers/src/builtin.cpp).
   static const SolverRegistry& builtin();
 
  private:
-  struct Entry {
-    SolverInfo info;
-    Factory factory;
-  };
-  std::vector<Entry> entries_;
+  void remember(const Base::Info& info);
+  Base registry_;
+  std::deque<SolverInfo> infos_;  ///< in registration order; a deque keeps references from info() valid
 };
 
 /// Run one solver on one problem with a per-run seed: checks capabilities (an asymmetric problem given to a
@@ -148,8 +163,10 @@ class SolverRegistry {
 /// when that is not pairwise-exact, and turns exceptions thrown inside the run into a Failed result.
 /// The run's random stream is Rng(seed, stream): a sweep passes (master seed, a hash of the run id), i.e.
 /// Rng::for_run, so runs never share streams.
+/// `where` is the location of the name, for an unknown name and for the capability refusal (default: the
+/// problem's name, key "solver").
 SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
                         const SequencingProblem& problem, const Budget& budget, std::uint64_t seed,
-                        std::uint64_t stream = 0);
+                        std::uint64_t stream = 0, const InputError::Where& where = {});
 
 }  // namespace pickopt::solvers
