@@ -29,7 +29,7 @@ void add_solve_command(CLI::App& app, Output& out) {
   sub->add_option("--metric", spec.metric, "fruit distances: 2d (Zhang ignores z) or 3d")->capture_default_str();
   sub->add_option("--solver", run.solver, "solver name (see `pickopt solvers`)")->capture_default_str();
   sub->add_option("--set", sets, "solver option key=value (repeatable)");
-  add_seed_option(sub, "--seed", run.seed, "master seed; run r uses seed + r");
+  add_seed_option(sub, "--seed", run.seed, "master seed; run r draws from its stream r (Rng::for_run(seed, r))");
   add_integer_option(sub, "--runs", run.runs, std::size_t{1}, experiments::kMaxRuns, "independent runs");
   sub->add_option("--start", spec.start, "node id that must be visited first (TSPLIB id or fruit id)");
   sub->add_option("--end", spec.end, "closed (return to the first node), free, or a node id to end at")->capture_default_str();

@@ -27,8 +27,8 @@ SolveSummary solve_runs(const SequencingProblem& problem, const RunSpec& spec) {
   std::size_t ok = 0;
   s.best_cost = std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < spec.runs; ++r) {
-    const std::uint64_t seed = spec.seed + r;
-    RunRecord run{seed, solvers::run_solver(registry, spec.solver, spec.settings, problem, spec.budget, seed)};
+    // Run r draws from stream r of the master seed (Rng::for_run), never seed + r: --seed 1 and --seed 2 share no run.
+    RunRecord run{spec.seed, r, solvers::run_solver(registry, spec.solver, spec.settings, problem, spec.budget, spec.seed, r)};
     run.result.trace.clear();  // a run's trace is not reported here; it would grow memory with the run count
     run.result.trace.shrink_to_fit();
     const auto& res = run.result;
@@ -87,6 +87,7 @@ nlohmann::json solve_json(const SequencingProblem& problem, const SolveSummary& 
   for (const auto& run : s.runs) {
     const auto& r = run.result;
     nlohmann::json j{{"seed", run.seed},
+                     {"stream", run.stream},
                      {"cost", r.cost},
                      {"order", route_labels(problem, r.order)},
                      {"runtime_s", r.runtime_s},

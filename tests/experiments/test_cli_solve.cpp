@@ -29,8 +29,16 @@ TEST(CliSolve, JsonContractOnBerlin52) {
   EXPECT_EQ(j["instance"], "berlin52");
   EXPECT_EQ(j["n"], 52);
   ASSERT_EQ(j["runs"].size(), 2u);
-  EXPECT_EQ(j["runs"][0]["seed"], 1);
-  EXPECT_EQ(j["runs"][1]["seed"], 2);
+  EXPECT_EQ(j["runs"][0]["seed"], 1);  // the master seed; run r is its stream r (never seed + r)
+  EXPECT_EQ(j["runs"][1]["seed"], 1);
+  EXPECT_EQ(j["runs"][1]["stream"], 1);
+  // --seed 2 shares no run with --seed 1 (with seed + r its run 0 would equal --seed 1's run 1)
+  const auto r2 = run_pickopt({"solve", "--instance", tsp, "--solver", "random", "--runs", "3", "--seed", "2", "--format", "json"});
+  const auto r1 = run_pickopt({"solve", "--instance", tsp, "--solver", "random", "--runs", "3", "--seed", "1", "--format", "json"});
+  ASSERT_EQ(r1.exit_code, 0);
+  ASSERT_EQ(r2.exit_code, 0);
+  for (const auto& a : nlohmann::json::parse(r1.out)["runs"])
+    for (const auto& b : nlohmann::json::parse(r2.out)["runs"]) EXPECT_NE(a["cost"], b["cost"]);
   std::vector<int> order = j["runs"][0]["order"].get<std::vector<int>>();
   std::vector<int> ids(52);
   std::iota(ids.begin(), ids.end(), 1);

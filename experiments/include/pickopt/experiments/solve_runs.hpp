@@ -17,13 +17,14 @@ struct RunSpec {
   std::string solver;
   Settings settings;
   std::size_t runs = 1;
-  std::uint64_t seed = 1;      ///< run r uses seed + r
+  std::uint64_t seed = 1;      ///< master seed: run r uses Rng::for_run(seed, r)
   solvers::Budget budget;
   bool bound = false;          ///< also compute a certified lower bound
 };
 
 struct RunRecord {
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;    ///< the master seed
+  std::uint64_t stream = 0;  ///< the run's stream of it (its index)
   solvers::SolverResult result;
 };
 
