@@ -36,8 +36,8 @@ std::string ScenarioParam::allowed() const {
   switch (type) {
     case Type::Integer: return range_text(static_cast<long long>(lo), static_cast<long long>(hi));
     case Type::Real:
-      if (lo_open && std::isinf(hi)) return "> " + format_number(lo);
-      if (lo_open) return "(" + format_number(lo) + ", " + format_number(hi) + "]";
+      if (lo_open && std::isinf(hi)) return fmt::format("> {}", format_number(lo));
+      if (lo_open) return fmt::format("({}, {}]", format_number(lo), format_number(hi));  // not "(" + s: GCC 12 -Wrestrict false positive
       return range_text(lo, hi);
     case Type::Bool: return "true|false";
     case Type::Choice: return join(choices, "|");
