@@ -36,6 +36,7 @@ endif()
 if(PICKOPT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+add_subdirectory(paper)  # targets paper and paper-ci (not in all): the paper's tables, figures and PDF
 if(PICKOPT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()

@@ -56,6 +56,9 @@ void add_commands(CLI::App& app, Output& out) {
   pickopt::cli::add_run_command(app, out);
   pickopt::cli::add_merge_command(app, out);
   pickopt::cli::add_report_command(app, out);
+  pickopt::cli::add_validate_command(app, out);
+  pickopt::cli::add_tasks_command(app, out);
+  pickopt::cli::add_plot_command(app, out);
 }
 
 Outcome run(CLI::App& app, int argc, char** argv, Output& out) {
@@ -81,8 +84,21 @@ Outcome run(CLI::App& app, int argc, char** argv, Output& out) {
   }
 }
 
+// Each line of a message (InputErrors lists several problems, one per line) through printable().
 void print_message(const std::string& kind, const std::string& message) {
-  std::cerr << "pickopt: " << kind << ": " << pickopt::printable(message, kMaxMessageBytes) << "\n";
+  std::istringstream lines(message);
+  std::string line;
+  bool first = true;
+  std::size_t shown = 0;
+  while (std::getline(lines, line)) {
+    if (++shown > 50) {
+      std::cerr << "  ... (more problems not shown)\n";
+      break;
+    }
+    std::cerr << (first ? "pickopt: " + kind + ": " : std::string()) << pickopt::printable(line, kMaxMessageBytes) << "\n";
+    first = false;
+  }
+  if (first) std::cerr << "pickopt: " << kind << ":\n";
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
       ASSERT_EQ(rows.size(), 1u);
       ASSERT_EQ(rows[0]["status"], "ok") << rows[0].dump();
       for (const auto& metric : task->headline_metrics()) {
-        if (metric == "outliers_missed" || metric == "cost" && info.name != "sequence") continue;
+        if (metric == "outliers_missed" || (metric == "cost" && info.name != "sequence")) continue;
         EXPECT_TRUE(rows[0].contains(metric) && rows[0][metric].is_number()) << metric << " in " << rows[0].dump();
       }
     }

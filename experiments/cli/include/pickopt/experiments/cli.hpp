@@ -105,6 +105,9 @@ void add_bench_command(CLI::App& app, Output& out);       // experiments/src/cmd
 void add_run_command(CLI::App& app, Output& out);         // experiments/src/cmd_run.cpp
 void add_merge_command(CLI::App& app, Output& out);       // experiments/src/cmd_run.cpp
 void add_report_command(CLI::App& app, Output& out);      // experiments/src/cmd_run.cpp
+void add_validate_command(CLI::App& app, Output& out);    // experiments/cli/cmd_run.cpp
+void add_tasks_command(CLI::App& app, Output& out);       // experiments/cli/cmd_run.cpp
+void add_plot_command(CLI::App& app, Output& out);        // experiments/cli/cmd_plot.cpp
 
 /// A sweep stopped by Ctrl-C: its finished rows are kept; the message says how to resume (exit code 130).
 class Interrupted : public std::runtime_error {
