@@ -112,7 +112,8 @@ TEST_F(CliRunTest, RowsAreIdenticalForOneOrTwoThreadsAndTwoShardsMerged) {
   ASSERT_EQ(run_pickopt({"run", d, "--out", path("t1")}).exit_code, 0);
   const auto t2 = run_pickopt({"run", d, "--out", path("t2"), "--threads", "2"});
   ASSERT_EQ(t2.exit_code, 0) << t2.err;
-  EXPECT_TRUE(std::filesystem::exists(path("t2") + "/runs.w0.jsonl"));
+  // per-worker row files (a worker that got no run under load writes none, so either may be missing alone)
+  EXPECT_TRUE(std::filesystem::exists(path("t2") + "/runs.w0.jsonl") || std::filesystem::exists(path("t2") + "/runs.w1.jsonl"));
   ASSERT_EQ(run_pickopt({"run", d, "--out", path("s0"), "--shard", "0/2"}).exit_code, 0);
   ASSERT_EQ(run_pickopt({"run", d, "--out", path("s1"), "--shard", "1/2"}).exit_code, 0);
   const auto m = run_pickopt({"merge", path("s0"), path("s1"), path("s0"), "--out", path("merged")});
