@@ -8,11 +8,10 @@
 # THREADS (default 1); SHARED_DATA (../shared/data: TSPLIB instances for the benchmark table).
 #
 # Writes OUT/runs/<experiment>/ (pickopt run --out: rows, plan, meta), OUT/tables/*.tex (pickopt report --format
-# latex, and the calibration and TSPLIB tables), OUT/figures/*.png (pickopt plot) with their data (*.dat),
-# OUT/data/ (calibration results as JSON, the benchmark JSON), OUT/main.tex (a copy, to build beside them) and
-# OUT/generated.stamp. Every run directory is made afresh. A step that cannot run yet (a figure needing rows with
-# traces and routes, the benchmark without TSPLIB data) is reported and skipped: main.tex marks what is missing as
-# "not yet generated"; every other failure stops the script.
+# latex, --layout bench for the TSPLIB table, and the calibration table), OUT/figures/*.png (pickopt plot) with their data (*.dat),
+# OUT/data/ (calibration results as JSON), OUT/main.tex (a copy, to build beside them) and OUT/generated.stamp.
+# Every run directory is made afresh. The TSPLIB benchmark is skipped (and reported) when SHARED_DATA has no TSPLIB
+# data: main.tex marks what is missing as "not yet generated"; every other failure stops the script.
 cmake_minimum_required(VERSION 3.25)
 
 foreach(var PICKOPT OUT)
@@ -206,20 +205,18 @@ if(SIZE STREQUAL "ci")
 else()
   set(final_desc ${PAPER_DIR}/descriptors/zhang2024_sa_final.yaml)
 endif()
-run_experiment(zhang2024_sa_final ${final_desc} OPTIONAL RESULT final_ok)
-if(final_ok)
-  pickopt_step("SA final parameters table (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_sa_final.tex
-               ARGS report ${OUT}/runs/zhang2024_sa_final --layout zhang --format latex)
-  if(FIGURES)
-    pickopt_step("Fig. 20 (convergence)" OPTIONAL ARGS plot convergence ${OUT}/runs/zhang2024_sa_final
-                 --entry "SA (T < Tf)" --entry "SA (stagnation K = 9)"
-                 --out ${OUT}/figures/zhang2024_fig20_convergence.png --data-out ${OUT}/figures/zhang2024_fig20_convergence.dat)
-    pickopt_step("Fig. 20 (convergence, log axis)" OPTIONAL ARGS plot convergence ${OUT}/runs/zhang2024_sa_final
-                 --entry "SA (T < Tf)" --entry "SA (stagnation K = 9)" --logx --out ${OUT}/figures/zhang2024_fig20_convergence_log.png)
-    pickopt_step("Figs. 19/24 (routes)" OPTIONAL ARGS plot route ${OUT}/runs/zhang2024_sa_final
-                 --entry "random traversal" --entry "SA (T < Tf)"
-                 --out ${OUT}/figures/zhang2024_fig19_routes.png --data-out ${OUT}/figures/zhang2024_fig19_routes.dat)
-  endif()
+run_experiment(zhang2024_sa_final ${final_desc})
+pickopt_step("SA final parameters table (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_sa_final.tex
+             ARGS report ${OUT}/runs/zhang2024_sa_final --layout zhang --format latex)
+if(FIGURES)
+  pickopt_step("Fig. 20 (convergence)" ARGS plot convergence ${OUT}/runs/zhang2024_sa_final
+               --entry "SA (T < Tf)" --entry "SA (stagnation K = 9)"
+               --out ${OUT}/figures/zhang2024_fig20_convergence.png --data-out ${OUT}/figures/zhang2024_fig20_convergence.dat)
+  pickopt_step("Fig. 20 (convergence, log axis)" ARGS plot convergence ${OUT}/runs/zhang2024_sa_final
+               --entry "SA (T < Tf)" --entry "SA (stagnation K = 9)" --logx --out ${OUT}/figures/zhang2024_fig20_convergence_log.png)
+  pickopt_step("Figs. 19/24 (routes)" ARGS plot route ${OUT}/runs/zhang2024_sa_final
+               --entry "random traversal" --entry "SA (T < Tf)"
+               --out ${OUT}/figures/zhang2024_fig19_routes.png --data-out ${OUT}/figures/zhang2024_fig19_routes.dat)
 endif()
 
 # ---- calibration: synthetic point pairs (paper/data/make_pairs.py), three methods ------------------------------
@@ -266,45 +263,11 @@ if(EXISTS ${SHARED_DATA}/tsplib/optima.csv)
   else()
     set(bench_args --solvers nearest,ls,sa,aco-pso,bnb --max-n 100)
   endif()
-  pickopt_step("TSPLIB benchmark" OPTIONAL RESULT bench_ok OUTPUT_FILE ${OUT}/data/bench.json
-               ARGS bench --data ${SHARED_DATA}/tsplib ${bench_args} --format json)
-  if(bench_ok)
-    file(READ ${OUT}/data/bench.json j)
-    string(JSON count LENGTH "${j}" bench)
-    set(rows "")
-    if(count GREATER 0)
-      math(EXPR last "${count} - 1")
-      foreach(i RANGE ${last})
-        string(JSON inst GET "${j}" bench ${i} instance)
-        string(JSON n GET "${j}" bench ${i} n)
-        string(JSON solver GET "${j}" bench ${i} solver)
-        string(JSON refused ERROR_VARIABLE no_refusal GET "${j}" bench ${i} refused)
-        latex_escape("${inst}" inst)
-        if(no_refusal STREQUAL "NOTFOUND")  # the row has "refused"
-          string(APPEND rows "${inst} & ${n} & ${solver} & \\multicolumn{5}{l}{refused} \\\\\n")
-          continue()
-        endif()
-        string(JSON cost GET "${j}" bench ${i} best_cost)
-        string(JSON opt GET "${j}" bench ${i} optimum)
-        string(JSON gap GET "${j}" bench ${i} gap)
-        string(JSON t GET "${j}" bench ${i} mean_runtime_s)
-        string(JSON proven GET "${j}" bench ${i} proven_optimal)
-        decimal_text("${cost}" 0 0 cost)
-        decimal_text("${opt}" 0 0 opt)
-        decimal_text("${gap}" 2 2 gap)
-        decimal_text("${t}" 0 3 t)
-        if(proven STREQUAL "ON" OR proven STREQUAL "true")
-          set(proven yes)
-        else()
-          set(proven "")
-        endif()
-        string(APPEND rows "${inst} & ${n} & ${solver} & ${cost} & ${opt} & ${gap} & ${t} & ${proven} \\\\\n")
-      endforeach()
-    endif()
-    file(WRITE ${OUT}/tables/tsplib.tex
-      "\\begin{tabular}{lrlrrrrl}\n\\toprule\ninstance & n & solver & cost & optimum & gap (\\%) & time (s) & proven \\\\\n\\midrule\n${rows}\\bottomrule\n\\end{tabular}\n")
-    message(STATUS "paper: TSPLIB table")
-  endif()
+  file(REMOVE_RECURSE ${OUT}/runs/tsplib_benchmark)
+  pickopt_step("TSPLIB benchmark" ARGS bench --data ${SHARED_DATA}/tsplib ${bench_args} --out ${OUT}/runs/tsplib_benchmark
+               --threads ${THREADS} --quiet)
+  pickopt_step("TSPLIB table (LaTeX)" OUTPUT_FILE ${OUT}/tables/tsplib.tex
+               ARGS report ${OUT}/runs/tsplib_benchmark --layout bench --format latex)
 else()
   set(skipped "${skipped}TSPLIB benchmark: no ${SHARED_DATA}/tsplib/optima.csv\n")
   message(STATUS "paper: not generated: TSPLIB benchmark (no ${SHARED_DATA}/tsplib/optima.csv; set -DSHARED_DATA=...)")

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "mpi_support.hpp"
+#include "run_command.hpp"
 
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/text_io.hpp"
@@ -54,6 +55,8 @@ class InterruptGuard {
   struct sigaction previous_{};
 };
 
+}  // namespace
+
 // An output directory: '' refused, an existing path must be a directory, a new one needs an existing parent.
 CLI::Option* add_directory_option(CLI::App* sub, const std::string& name, std::string& field, const std::string& doc) {
   auto parse = [&field, name](const std::string& path) {
@@ -71,6 +74,7 @@ CLI::Option* add_directory_option(CLI::App* sub, const std::string& name, std::s
   return add_parsed_option(sub, name, parse, doc, "DIR", "");
 }
 
+namespace {
 struct Shard {
   std::size_t index = 0, count = 1;
 };
@@ -107,14 +111,6 @@ std::string swept_text(const experiments::RunPlan& plan, const experiments::Plan
   for (const auto& v : plan.descriptor.entries[run.entry].points[run.point]) { if (!s.empty()) s += ", "; s += v.key + "=" + v.value; }
   return s;
 }
-
-struct RunArgs {
-  std::string file, out_dir, rows_out, shard_text;
-  std::vector<std::string> overrides;  ///< key=value in the descriptor's own key paths
-  unsigned threads = 1;
-  bool resume = false, retry_failed = false, dry_run = false, quiet = false;
-  Format format = Format::Table;
-};
 
 // `pickopt run key=value ...` without a file: the first positional is an override of the embedded default.
 void split_positionals(RunArgs& a) {
@@ -175,13 +171,9 @@ class ProgressDisplay {
   std::chrono::steady_clock::time_point t0_, last_;
 };
 
-void run_command(RunArgs a, Output& out) {
-  split_positionals(a);
-  for (const auto& o : a.overrides)
-    if (o.find('=') == std::string::npos)
-      throw InputError(option_where("overrides"), o, "unexpected argument for 'pickopt run' (one descriptor; further arguments are overrides)",
-                       "KEY=VALUE overrides, e.g. sweep.grid.alpha=[0.9,0.99]");
-  const auto d = descriptor_of(a);
+}  // namespace
+
+void run_descriptor(const experiments::ExperimentDescriptor& d, const RunArgs& a, Output& out, const SweepTableFn& table) {
   const auto plan = experiments::make_plan(d);
   const Mpi& mpi = Mpi::instance();
   experiments::RunnerOptions o;
@@ -189,7 +181,7 @@ void run_command(RunArgs a, Output& out) {
   o.threads = a.threads;
   o.resume = a.resume || a.retry_failed;
   o.retry_failed = a.retry_failed;
-  o.descriptor = a.file.empty() ? "embedded:default.yaml" : a.file;
+  o.descriptor = d.source;
   if (!a.shard_text.empty()) {
     const Shard s = parse_shard(a.shard_text, option_where("--shard"));
     o.shard = s.index;
@@ -283,9 +275,12 @@ void run_command(RunArgs a, Output& out) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& w : res.warnings) out.warn(w);
   if (res.cancelled) {
-    std::string resume = "pickopt run " + (a.file.empty() ? std::string() : a.file + " ") + "--out " + (a.out_dir.empty() ? "DIR" : a.out_dir);
-    if (o.shards > 1) resume += fmt::format(" --shard {}/{}", o.shard, o.shards);
-    resume += " --resume";
+    std::string resume = a.resume_command;
+    if (resume.empty()) {
+      resume = "pickopt run " + (a.file.empty() ? std::string() : a.file + " ") + "--out " + (a.out_dir.empty() ? "DIR" : a.out_dir);
+      if (o.shards > 1) resume += fmt::format(" --shard {}/{}", o.shard, o.shards);
+      resume += " --resume";
+    }
     throw Interrupted(fmt::format("{} runs finished and kept ({} failed), {} abandoned or not started; {}", res.finished, res.failed,
                                   res.selection.to_execute().size() - res.finished,
                                   a.out_dir.empty() ? "rows were in memory only: run with --out DIR to keep them and resume"
@@ -293,12 +288,16 @@ void run_command(RunArgs a, Output& out) {
   }
   // Rows for the table: everything in DIR (earlier sessions and shards too), else this session's.
   const std::vector<json> rows = a.out_dir.empty() ? res.rows : experiments::read_rows(a.out_dir);
+  // nothing in the table was measured: an error (exit 3), the failed rows kept
+  if (!rows.empty() && std::none_of(rows.begin(), rows.end(), [](const json& r) { return r.value("status", "") == "ok"; }))
+    throw InfeasibleError(fmt::format("every one of the {} runs failed (first: {}){}", rows.size(), rows.front().value("message", ""),
+                                      a.out_dir.empty() ? std::string() : "; the failed rows are in " + a.out_dir));
   double reference = std::numeric_limits<double>::infinity();
   for (const auto& r : rows)
     if (!d.reference.empty() && r.value("entry", "") == d.reference && r.value("status", "") == "ok") reference = std::min(reference, r["cost"].get<double>());
   std::vector<json> shown = rows;
   for (auto& r : shown)
-    if (std::isfinite(reference) && r.value("status", "") == "ok") r["gap"] = (r["cost"].get<double>() - reference) / reference;
+    if (std::isfinite(reference) && r.value("status", "") == "ok") r["gap_to_reference"] = gap(r["cost"].get<double>(), reference);
   if (!a.rows_out.empty()) {
     std::string lines;
     for (const auto& r : shown) lines += r.dump() + "\n";
@@ -321,7 +320,7 @@ void run_command(RunArgs a, Output& out) {
     out.json(j);
     return;
   }
-  out.text += experiments::sweep_table(plan, rows);
+  out.text += table ? table(plan, rows) : experiments::sweep_table(plan, rows);
   if (!a.out_dir.empty())
     out.line(fmt::format("{} runs in the plan; {} finished now ({} failed) in {:.2f} s on {} thread(s), {} skipped; rows in {}/runs*.jsonl, "
                          "{}/runs.csv; summary: pickopt report {}",
@@ -331,6 +330,15 @@ void run_command(RunArgs a, Output& out) {
     out.line(fmt::format("{} of {} runs failed (see --format json for their messages)", res.failed, res.finished));
 }
 
+namespace {
+void run_command(RunArgs a, Output& out) {
+  split_positionals(a);
+  for (const auto& o : a.overrides)
+    if (o.find('=') == std::string::npos)
+      throw InputError(option_where("overrides"), o, "unexpected argument for 'pickopt run' (one descriptor; further arguments are overrides)",
+                       "KEY=VALUE overrides, e.g. sweep.grid.alpha=[0.9,0.99]");
+  run_descriptor(descriptor_of(a), a, out);
+}
 }  // namespace
 
 void add_run_command(CLI::App& app, Output& out) {
@@ -381,10 +389,11 @@ void add_report_command(CLI::App& app, Output& out) {
     format = t;
   }, "output format: table, json (contract), csv, markdown, latex", "table|json|csv|markdown|latex", "table");
   add_parsed_option(sub, "--layout", [](const std::string& t) {
-    if (t != "plain" && t != "zhang")
-      throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang"}), "plain, zhang");
+    if (t != "plain" && t != "zhang" && t != "bench")
+      throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang", "bench"}), "plain, zhang, bench");
     layout = t;
-  }, "zhang: Zhang et al. 2024 Tables 2-4 (min / mean / std of the cost, mean temperature steps executed)", "plain|zhang", "plain");
+  }, "zhang: Zhang et al. 2024 Tables 2-4 (min / mean / std of the cost, mean temperature steps executed); bench: the solver "
+     "benchmark (per instance and entry: best, mean, optimum, gap to the optimum and to the bound, time)", "plain|zhang|bench", "plain");
   add_parsed_option(sub, "--metrics", [](const std::string& t) { metrics_text = t; },
                     "comma-separated metric columns shown as mean ± std (default: the task's headline metrics; the sequence "
                     "task's default is the cost table)", "COLUMNS", "");
@@ -403,6 +412,11 @@ void add_report_command(CLI::App& app, Output& out) {
       for (const auto& k : split_trimmed(group_by, ','))
         if (!k.empty()) keys.push_back(k);
       columns = experiments::resolve_group_columns(rows, keys);
+    }
+    if (layout == "bench" && format != "json" && format != "csv") {
+      const auto t = experiments::bench_table(rows);
+      out.text += format == "markdown" ? t.markdown() : format == "latex" ? t.latex() : t.str();
+      return;
     }
     const auto groups = experiments::summarize(rows, columns);
     const bool zhang = layout == "zhang";

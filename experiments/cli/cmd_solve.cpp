@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/gap.hpp"
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/tsplib.hpp"
 #include "pickopt/experiments/cli.hpp"
@@ -33,7 +34,7 @@ void add_solve_command(CLI::App& app, Output& out) {
   add_integer_option(sub, "--runs", run.runs, std::size_t{1}, experiments::kMaxRuns, "independent runs");
   sub->add_option("--start", spec.start, "node id that must be visited first (TSPLIB id or fruit id)");
   sub->add_option("--end", spec.end, "closed (return to the first node), free, or a node id to end at")->capture_default_str();
-  sub->add_flag("--bound", run.bound, "also compute a certified lower bound (1-tree / assignment) and the gap");
+  sub->add_flag("--bound", run.bound, "also compute a certified lower bound (1-tree / assignment) and gap_to_bound = (best - bound) / bound");
   add_integer_option(sub, "--max-evaluations", run.budget.max_evaluations, std::uint64_t{0},
                      std::numeric_limits<std::uint64_t>::max(), "budget: cost evaluations per run (0 = none)");
   add_real_option(sub, "--max-time", run.budget.max_time_s, 0, std::numeric_limits<double>::max(),
@@ -68,8 +69,8 @@ void add_solve_command(CLI::App& app, Output& out) {
     out.text += table.str();
     out.line(fmt::format("best {}  mean {}  std {}", num(summary.best_cost), num(summary.mean_cost), num(summary.std_cost)));
     if (std::isfinite(summary.lower_bound))
-      out.line(fmt::format("lower bound {} ({}), gap {:.3f} %{}", num(summary.lower_bound), summary.bound_method,
-                           100.0 * (summary.best_cost - summary.lower_bound) / std::max(1e-300, summary.lower_bound),
+      out.line(fmt::format("lower bound {} ({}), gap to the bound {:.3f} %{}", num(summary.lower_bound), summary.bound_method,
+                           100.0 * gap(summary.best_cost, summary.lower_bound),
                            summary.proven_optimal ? ", proven optimal" : ""));
     const auto labels = experiments::route_labels(problem, summary.best().result.order);
     std::string order;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/gap.hpp"
 #include "pickopt/core/text_io.hpp"
 
 namespace pickopt::experiments {
@@ -272,6 +273,26 @@ TextTable metrics_table(const std::vector<GroupSummary>& groups, const std::vect
   return t;
 }
 
+TextTable bench_table(const std::vector<json>& rows) {
+  TextTable t({"instance", "n", "entry", "runs", "failed", "best", "mean", "optimum", "gap to opt. (%)", "lower bound",
+               "gap to bound (%)", "mean time (s)", "evals/s"});
+  auto stat = [](const GroupSummary& g, const char* metric, double MetricSummary::*field, int digits, double scale = 1) {
+    const auto it = g.metrics.find(metric);
+    return it == g.metrics.end() || it->second.count == 0 ? std::string("-") : fixed(scale * it->second.*field, digits);
+  };
+  for (const auto& g : summarize(rows, {"instance", "n", "entry"})) {
+    std::string eps = "-";
+    const auto ev = g.metrics.find("evaluations"), rt = g.metrics.find("runtime_s");
+    if (ev != g.metrics.end() && rt != g.metrics.end() && rt->second.mean > 0) eps = fmt::format("{:.3g}", ev->second.mean / rt->second.mean);
+    t.row({g.key.contains("instance") ? cell_text(g.key["instance"]) : "", g.key.contains("n") ? cell_text(g.key["n"]) : "",
+           g.key.contains("entry") ? cell_text(g.key["entry"]) : "", std::to_string(g.count), std::to_string(g.failed),
+           stat(g, "cost", &MetricSummary::min, 1), stat(g, "cost", &MetricSummary::mean, 1), stat(g, "optimum", &MetricSummary::min, 1),
+           stat(g, "gap_to_optimum", &MetricSummary::min, 3, 100), stat(g, "lower_bound", &MetricSummary::min, 1),
+           stat(g, "gap_to_bound", &MetricSummary::min, 3, 100), stat(g, "runtime_s", &MetricSummary::mean, 4), eps});
+  }
+  return t;
+}
+
 std::string sweep_table(const RunPlan& plan, const std::vector<json>& rows) {
   const ExperimentDescriptor& d = plan.descriptor;
   if (d.task != "sequence") {  // the cost table below is the sequencing one; other tasks show their headline metrics
@@ -329,7 +350,7 @@ std::string sweep_table(const RunPlan& plan, const std::vector<json>& rows) {
     any_failed = any_failed || l.failed > 0;
   }
   auto gap_text = [&](double cost) {
-    const double g = 100.0 * (cost - reference) / reference;
+    const double g = 100.0 * gap(cost, reference);  // core/gap.hpp, over the reference entry's best
     return fmt::format("{:.2f}", std::abs(g) < 5e-3 ? 0.0 : g);
   };
   std::vector<std::string> header{"method", "solver", "runs"};
@@ -340,8 +361,8 @@ std::string sweep_table(const RunPlan& plan, const std::vector<json>& rows) {
     header.push_back("best at step (mean)");
   }
   if (ref) {
-    header.push_back("gap min (%)");
-    header.push_back("gap mean (%)");
+    header.push_back("gap to ref. min (%)");
+    header.push_back("gap to ref. mean (%)");
   }
   header.push_back("proven");
   TextTable table(header);

@@ -1,5 +1,6 @@
 // Scenario parameters declared once per task (task.hpp): parsing with ranges, sources, defaults, canonical JSON.
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -16,6 +17,36 @@ std::string join(const std::vector<std::string>& items, const std::string& sep =
   std::string s;
   for (const auto& i : items) s += (s.empty() ? "" : sep) + i;
   return s;
+}
+
+/// `${NAME}` and `${NAME:-default}` in a file path, from the environment. PICKOPT_DATA, when unset, is
+/// ../shared/data (the workplace's reference data beside the project). Unset without a default: InputError.
+std::string expand_variables(const std::string& text, const InputError::Where& where) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    if (text.compare(i, 2, "${") != 0) {
+      out += text[i++];
+      continue;
+    }
+    const auto close = text.find('}', i);
+    if (close == std::string::npos) throw InputError(where, text, "unclosed ${", "${NAME} or ${NAME:-default}");
+    std::string name = text.substr(i + 2, close - i - 2), fallback;
+    bool has_fallback = false;
+    if (const auto dash = name.find(":-"); dash != std::string::npos) {
+      fallback = name.substr(dash + 2);
+      name.resize(dash);
+      has_fallback = true;
+    }
+    if (name.empty() || name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      throw InputError(where, text, "bad variable name '" + name + "'", "${NAME} with letters, digits and _");
+    const char* value = std::getenv(name.c_str());
+    if (value) out += value;
+    else if (has_fallback) out += fallback;
+    else if (name == "PICKOPT_DATA") out += "../shared/data";
+    else throw InputError(where, text, "the environment variable " + name + " is not set", "set it, or write ${" + name + ":-default}");
+    i = close + 1;
+  }
+  return out;
 }
 
 std::string resolve_path(const std::string& base, const std::string& p) {
@@ -41,7 +72,7 @@ std::string ScenarioParam::allowed() const {
       return range_text(lo, hi);
     case Type::Bool: return "true|false";
     case Type::Choice: return join(choices, "|");
-    case Type::File: return "a file path (relative to the descriptor)";
+    case Type::File: return "a file path (relative to the descriptor; ${NAME} from the environment)";
     case Type::Text: return "a text";
   }
   return "";
@@ -126,7 +157,9 @@ void ScenarioSchema::set(Scenario& s, const std::string& key, const std::string&
       break;
     case ScenarioParam::Type::File:
       if (text.empty()) throw InputError(where, text, "empty file path", p->allowed());
-      v = resolve_path(s.base_dir, text);
+      // a path that starts with a variable is taken as the variable says (like a shell); others are relative
+      // to the descriptor's folder
+      v = text.rfind("${", 0) == 0 ? expand_variables(text, where) : resolve_path(s.base_dir, expand_variables(text, where));
       break;
     case ScenarioParam::Type::Text: v = text; break;
   }

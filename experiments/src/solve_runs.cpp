@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/gap.hpp"
 #include "pickopt/solvers/bounds.hpp"
 
 namespace pickopt::experiments {
@@ -116,7 +117,7 @@ nlohmann::json solve_json(const SequencingProblem& problem, const SolveSummary& 
   if (std::isfinite(s.lower_bound)) {
     out["lower_bound"] = s.lower_bound;
     out["bound_method"] = s.bound_method;
-    out["gap_to_bound"] = s.lower_bound > 0 ? (s.best_cost - s.lower_bound) / s.lower_bound : 0.0;
+    out["gap_to_bound"] = gap(s.best_cost, s.lower_bound);  // core/gap.hpp
   } else {
     out["lower_bound"] = nullptr;
   }

@@ -1,6 +1,7 @@
 // The shipped experiment tasks (task.hpp): sequence, calibrate, handeye, workspace. Each declares its scenario
 // parameters once, builds a scenario once, and turns one resolved run into one row.
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -97,6 +98,7 @@ std::pair<Settings, Settings> split_settings(const OptionTable<P>& pipeline, con
 struct SequencePrepared final : Prepared {
   SequencingProblem problem;
   std::vector<Eigen::Vector3d> positions;
+  std::optional<KnownOptimum> optimum;  ///< problem.optimum, else the tables beside a TSPLIB instance
 };
 
 class SequenceTask final : public Task {
@@ -139,6 +141,8 @@ class SequenceTask final : public Task {
             only(choice("metric", "2d", {"2d", "3d"}, "travel metric: 2d (x, y: Zhang ignores z) or 3d"), {"fruits", "generate"}),
             param("start", Type::Text, "", "id of the node that must come first (empty: any)"),
             param("end", Type::Text, "closed", "closed | free | a node id"),
+            real("optimum", "", 0, true,
+                 "proven optimal cost, for gap_to_optimum (default: optima.csv or open_path_optima.csv beside a TSPLIB instance)"),
         },
         {"instance", "fruits", "generate"},
         {{"instance", "a TSPLIB instance"}, {"fruits", "a fruit file"}, {"generate", "a generated fruit set"}});
@@ -178,7 +182,10 @@ class SequenceTask final : public Task {
 
   std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>* warnings) const override {
     auto p = std::make_shared<SequencePrepared>();
-    p->problem = build_problem(spec_of(s), warnings, &p->positions);
+    const ProblemSpec spec = spec_of(s);
+    p->problem = build_problem(spec, warnings, &p->positions);
+    if (s.has("optimum")) p->optimum = KnownOptimum{s.real("optimum"), "problem.optimum"};
+    else p->optimum = lookup_optimum(spec, p->problem.name);
     return p;
   }
   void check_run(const Prepared& prepared, const std::string& method, const InputError::Where& where) const override {
@@ -230,6 +237,16 @@ class SequenceTask final : public Task {
       row["gap_to_bound"] = gap(res.cost, lb);
     }
     row["proven_optimal"] = proven;
+    if (sp.optimum) {
+      row["optimum"] = sp.optimum->value;
+      row["optimum_source"] = sp.optimum->source;
+      row["gap_to_optimum"] = gap(res.cost, sp.optimum->value);
+      if (res.cost < sp.optimum->value * (1 - 1e-9)) {  // a stated optimum that a tour beats is wrong for this problem
+        row["status"] = "failed";
+        row["message"] = fmt::format("cost {} is below the stated optimum {} ({}): the optimum is for another problem "
+                                     "(start, end rule or distance rounding)", res.cost, sp.optimum->value, sp.optimum->source);
+      }
+    }
     for (const auto& [k, v] : res.metrics) row["metrics." + k] = v;
     if (q.trace) {
       json t = json::array();
@@ -643,11 +660,6 @@ class WorkspaceTask final : public Task {
 };
 
 }  // namespace
-
-double gap(double cost, double reference) {
-  if (!std::isfinite(cost) || !std::isfinite(reference) || reference == 0) return std::numeric_limits<double>::quiet_NaN();
-  return (cost - reference) / std::abs(reference);
-}
 
 const TaskRegistry& tasks() {
   static const TaskRegistry registry = [] {

@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/gap.hpp"
 #include "pickopt/solvers/bounds.hpp"
 #include "pickopt/solvers/exact.hpp"
 
@@ -363,7 +364,7 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
     r.lower_bound = r.cost;
     r.proven_optimal = true;
     r.metrics["nodes"] = 0;
-    r.metrics["gap"] = 0;
+    r.metrics["gap_to_bound"] = 0;
     return r;
   }
   const ClosedTourForm f = closed_tour_form(p);
@@ -445,7 +446,7 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
     r.message = "budget exhausted before the search tree was closed; lower_bound is the smallest open bound";
   }
   r.metrics["nodes"] = static_cast<double>(s.nodes);
-  r.metrics["gap"] = r.cost > 0 && std::isfinite(r.lower_bound) ? (r.cost - r.lower_bound) / r.cost : (s.complete ? 0.0 : kInf);
+  r.metrics["gap_to_bound"] = gap(r.cost, r.lower_bound);  // core/gap.hpp: over the bound (NaN without one)
   r.metrics["initial_upper_bound"] = first_upper;
   r.metrics["eliminated_edges"] = s.eliminated;
   r.metrics["root_bound"] = s.root_bound;

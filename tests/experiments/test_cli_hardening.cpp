@@ -203,7 +203,7 @@ TEST_F(CliHardening, ReadersWarningsGoToStderr) {
   EXPECT_FALSE(nlohmann::json::parse(c.out)["warnings"].empty());  // and the JSON contract still carries them
 }
 
-/// bench refuses, before any run, everything that would give an empty or all-refused table.
+/// bench refuses, before any run, everything that would give an empty table; a table of failed runs only is exit 3.
 class CliBench : public CliHardening {};
 
 TEST_F(CliBench, RefusalsAreExit2WithAClearMessage) {
@@ -219,7 +219,31 @@ TEST_F(CliBench, RefusalsAreExit2WithAClearMessage) {
   };
   const auto ok = run_pickopt(bench({"--format", "json"}));
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_EQ(nlohmann::json::parse(ok.out)["bench"].size(), 2u);
+  const auto rows = nlohmann::json::parse(ok.out)["rows"];
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {  // the runner's rows: optimum from optima.csv, both gaps by the one definition
+    EXPECT_EQ(r["optimum"], 426.0);
+    EXPECT_DOUBLE_EQ(r["gap_to_optimum"].get<double>(), (r["cost"].get<double>() - 426.0) / 426.0);
+    EXPECT_TRUE(r.contains("gap_to_bound"));
+  }
+  // with --out it is a run directory like any other: the report's bench layout is the table bench prints
+  const std::string out_dir = (dir_ / "bench_out").string();
+  ASSERT_EQ(run_pickopt(bench({"--out", out_dir, "--quiet"})).exit_code, 0);
+  const auto rep = run_pickopt({"report", out_dir, "--layout", "bench"});
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  EXPECT_THAT(rep.out, HasSubstr("gap to opt. (%)"));
+  EXPECT_THAT(rep.out, HasSubstr("eil51"));
+  // the shipped descriptor is what bench runs: all 16 instances x 7 solvers, files found through ${PICKOPT_DATA}
+  ::setenv("PICKOPT_DATA", std::filesystem::path(data).parent_path().string().c_str(), 1);
+  const auto v = run_pickopt({"validate", "embedded:tsplib_benchmark"});
+  ::unsetenv("PICKOPT_DATA");
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_THAT(v.out, HasSubstr("112 runs"));
+  const auto all_failed = run_pickopt(bench({"--solvers", "held-karp", "--instances", "berlin52"}));
+  EXPECT_EQ(all_failed.exit_code, 3);
+  EXPECT_THAT(all_failed.err, ::testing::StartsWith("pickopt: cannot do this: every one of the 1 runs failed"));
+  EXPECT_THAT(all_failed.err, HasSubstr("held-karp"));
+  EXPECT_TRUE(all_failed.out.empty());
   expect_refused({
       {bench({"--max-n", "-5"}), {"'--max-n'", "negative"}},
       {bench({"--max-n", "0"}), {"'--max-n'", "out of range"}},
@@ -234,7 +258,6 @@ TEST_F(CliBench, RefusalsAreExit2WithAClearMessage) {
       {bench({"--solvers", "nearest,tabu"}), {"'--solvers'", "unknown solver", "'tabu'", "held-karp"}},
       {bench({"--solvers", "neerest"}), {"did you mean 'nearest'?"}},
       {bench({"--solvers", ","}), {"'--solvers'", "no solver"}},
-      {bench({"--solvers", "held-karp", "--instances", "berlin52"}), {"every chosen solver refused every chosen instance", "held-karp"}},
       {bench({"--max-time", "nan"}), {"'--max-time'", "NaN"}},
       {bench({"--seed", "-5"}), {"'--seed'", "negative"}},
       {{"bench", "--data", (dir_ / "nowhere").string()}, {"optima.csv"}},

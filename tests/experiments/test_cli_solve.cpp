@@ -37,8 +37,10 @@ TEST(CliSolve, JsonContractOnBerlin52) {
   const auto r1 = run_pickopt({"solve", "--instance", tsp, "--solver", "random", "--runs", "3", "--seed", "1", "--format", "json"});
   ASSERT_EQ(r1.exit_code, 0);
   ASSERT_EQ(r2.exit_code, 0);
-  for (const auto& a : nlohmann::json::parse(r1.out)["runs"])
-    for (const auto& b : nlohmann::json::parse(r2.out)["runs"]) EXPECT_NE(a["cost"], b["cost"]);
+  const auto j1 = nlohmann::json::parse(r1.out);  // named: a range-for over parse(...)["runs"] would dangle
+  const auto j2 = nlohmann::json::parse(r2.out);
+  for (const auto& a : j1["runs"])
+    for (const auto& b : j2["runs"]) EXPECT_NE(a["cost"], b["cost"]);
   std::vector<int> order = j["runs"][0]["order"].get<std::vector<int>>();
   std::vector<int> ids(52);
   std::iota(ids.begin(), ids.end(), 1);

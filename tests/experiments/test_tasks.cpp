@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "pickopt/core/fruits.hpp"
@@ -11,6 +13,7 @@
 #include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/runner.hpp"
 #include "pickopt/experiments/task.hpp"
+#include "pickopt_test.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -217,6 +220,61 @@ TEST(Tasks, GapHasOneDefinition) {
   EXPECT_DOUBLE_EQ(gap(-90, -100), 0.1);
   EXPECT_TRUE(std::isnan(gap(1, 0)));
   EXPECT_TRUE(std::isnan(gap(1, -std::numeric_limits<double>::infinity())));
+}
+
+// The benchmark's gaps: the proven optimum comes from the tables beside a TSPLIB instance (closed tours from
+// optima.csv, open paths from open_path_optima.csv), or from problem.optimum; every gap is gap() over it.
+TEST(Tasks, SequenceRowsCarryTheOptimumOfTheTablesBesideTheInstance) {
+  PICKOPT_REQUIRE_DATA(berlin, "tsplib/berlin52.tsp");
+  const std::string head = "name: t\nproblem:\n  instance: " + berlin + "\n";
+  const auto rows = run_text(head + "entries:\n  - {solver: bnb, bound: true}\n  - {solver: nearest, bound: true}\n");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["optimum"], 7542.0);
+  EXPECT_EQ(rows[0]["optimum_source"], "optima.csv");
+  EXPECT_EQ(rows[0]["gap_to_optimum"], 0.0);
+  EXPECT_EQ(rows[0]["gap_to_bound"], 0.0);
+  EXPECT_EQ(rows[0]["metrics.gap_to_bound"], 0.0);  // the solver's own, same definition
+  EXPECT_EQ(rows[1]["cost"], 8181.0);                // nearest neighbour from node 1
+  EXPECT_DOUBLE_EQ(rows[1]["gap_to_optimum"].get<double>(), (8181.0 - 7542.0) / 7542.0);
+  EXPECT_DOUBLE_EQ(rows[1]["gap_to_bound"].get<double>(), gap(8181.0, rows[1]["lower_bound"].get<double>()));
+  // open path from node 1, free end: Concorde's proven 7302
+  const auto open = run_text("name: t\nproblem:\n  instance: " + berlin + "\n  start: '1'\n  end: free\nentries:\n  - {solver: bnb}\n");
+  ASSERT_EQ(open.size(), 1u);
+  EXPECT_EQ(open[0]["cost"], 7302.0);
+  EXPECT_EQ(open[0]["optimum"], 7302.0);
+  EXPECT_THAT(open[0]["optimum_source"].get<std::string>(), HasSubstr("open_path_optima.csv (start 1, end free)"));
+  // a stated optimum wins over the table; one a tour beats is wrong for the problem: a failed row that says so
+  const auto stated = run_text(head + "  optimum: 8000\nentries:\n  - {solver: bnb}\n");
+  ASSERT_EQ(stated.size(), 1u);
+  EXPECT_EQ(stated[0]["status"], "failed");
+  EXPECT_THAT(stated[0]["message"].get<std::string>(), HasSubstr("below the stated optimum 8000 (problem.optimum)"));
+  // no table lists a generated fruit set: no optimum column
+  EXPECT_FALSE(run_text("name: t\nproblem: {generate: {fruits: 6}}\nentries: [{solver: nearest}]\n")[0].contains("optimum"));
+}
+
+TEST(Tasks, FilePathsExpandEnvironmentVariables) {
+  PICKOPT_REQUIRE_DATA(berlin, "tsplib/berlin52.tsp");
+  const std::string dir = std::filesystem::path(berlin).parent_path().string();
+  ::setenv("PICKOPT_TEST_TSPLIB", dir.c_str(), 1);
+  const auto d = parse_descriptor("name: t\nproblem: {instance: '${PICKOPT_TEST_TSPLIB}/berlin52.tsp'}\nentries: [{solver: nearest}]\n",
+                                  "/elsewhere/t.yaml", "/elsewhere");
+  EXPECT_EQ(d.scenario.text("instance"), dir + "/berlin52.tsp");  // taken as the variable says, not below /elsewhere
+  ::setenv("PICKOPT_DATA", "/data", 1);
+  EXPECT_EQ(parse_descriptor("name: t\nproblem: {instance: '${PICKOPT_DATA}/tsplib/x.tsp'}\nentries: [{solver: nearest}]\n", "t.yaml")
+                .scenario.text("instance"), "/data/tsplib/x.tsp");
+  ::unsetenv("PICKOPT_DATA");  // unset: the workplace default ../shared/data
+  EXPECT_EQ(parse_descriptor("name: t\nproblem: {instance: '${PICKOPT_DATA}/tsplib/x.tsp'}\nentries: [{solver: nearest}]\n", "t.yaml")
+                .scenario.text("instance"), "../shared/data/tsplib/x.tsp");
+  ::unsetenv("PICKOPT_TEST_UNSET");
+  EXPECT_EQ(parse_descriptor("name: t\nproblem: {instance: 'a/${PICKOPT_TEST_UNSET:-b}/c.tsp'}\nentries: [{solver: nearest}]\n",
+                             "t.yaml", "/base").scenario.text("instance"), "/base/a/b/c.tsp");
+  try {
+    parse_descriptor("name: t\nproblem:\n  instance: '${PICKOPT_TEST_UNSET}/c.tsp'\nentries: [{solver: nearest}]\n", "t.yaml");
+    ADD_FAILURE() << "accepted an unset variable";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_THAT(e.what(), HasSubstr("PICKOPT_TEST_UNSET is not set"));
+  }
 }
 
 }  // namespace

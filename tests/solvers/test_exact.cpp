@@ -130,7 +130,7 @@ TEST(Bnb, TimeLimitReturnsValidRouteWithProvenGap) {
     EXPECT_TRUE(std::isfinite(r.lower_bound));
     EXPECT_LE(r.lower_bound, r.cost);
     EXPECT_GT(r.lower_bound, 0.5 * r.cost);
-    EXPECT_GT(r.metrics.at("gap"), 0);
+    EXPECT_GT(r.metrics.at("gap_to_bound"), 0);
   }
 }
 

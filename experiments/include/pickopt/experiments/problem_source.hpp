@@ -1,6 +1,7 @@
 #pragma once
 // Where a sequencing problem comes from: a TSPLIB file, a fruit CSV, or a generated fruit set.
 // Shared by `pickopt solve`, `pickopt bench` and experiment descriptors.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,5 +58,25 @@ SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string
 
 /// The generated fruit set of a spec with generate_n > 0 (its shape and parameters).
 std::vector<Fruit> generate_fruits(const ProblemSpec& spec);
+
+/// One row of a TSPLIB optima table (shared/data/tsplib/optima.csv: name,type,n,optimum).
+struct TourOptimum {
+  std::string name;
+  std::size_t n = 0;
+  double optimum = 0;  ///< proven optimal closed-tour length
+};
+/// Read an optima table; InputError at file:line for a malformed row (4 columns, n >= 1, optimum > 0).
+std::vector<TourOptimum> read_tour_optima(const std::string& path);
+
+/// A proven optimum for a problem, with where it came from.
+struct KnownOptimum {
+  double value = 0;
+  std::string source;  ///< e.g. "optima.csv" or "open_path_optima.csv (start 1, end free)"
+};
+/// The proven optimum of a TSPLIB instance's problem, looked up beside the .tsp file: a closed tour (any start) in
+/// optima.csv, an open path in open_path_optima.csv (rows with concorde_proven = yes for the spec's start and end).
+/// nullopt when the spec is no instance or no table lists its case; a table that exists but is malformed is an
+/// InputError at its line.
+std::optional<KnownOptimum> lookup_optimum(const ProblemSpec& spec, const std::string& instance_name);
 
 }  // namespace pickopt::experiments

@@ -52,6 +52,11 @@ TextTable groups_table(const std::vector<GroupSummary>& groups, const std::vecto
 TextTable metrics_table(const std::vector<GroupSummary>& groups, const std::vector<std::string>& group_columns,
                         const std::vector<std::string>& metrics);
 
+/// The solver benchmark (`pickopt bench`, descriptor tsplib_benchmark): per instance and entry the runs, failed,
+/// best and mean cost, the proven optimum and the best run's gap_to_optimum, the smallest certified lower bound and
+/// the best gap_to_bound, mean time and evaluations per second. Gaps in percent (core/gap.hpp).
+TextTable bench_table(const std::vector<nlohmann::json>& rows);
+
 /// The table `pickopt run` prints without --out (and `pickopt` with no arguments): one line per entry and sweep
 /// point, min / mean / std, mean time, SA temperature steps, gaps to the reference entry's best, proven.
 std::string sweep_table(const RunPlan& plan, const std::vector<nlohmann::json>& rows);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/gap.hpp"
 #include "pickopt/core/options.hpp"
 #include "pickopt/core/registry.hpp"
 
@@ -136,10 +137,8 @@ class Task {
   virtual std::vector<std::string> headline_metrics() const { return {"cost", "runtime_s"}; }
 };
 
-/// The one definition of "gap" in pickopt: (cost - reference) / |reference|, a fraction (0.05 = 5 %) over a
-/// reference that is an optimum or a certified lower bound; columns say which (gap_to_bound, gap_to_optimum,
-/// gap_to_reference). NaN when either is not finite or the reference is 0.
-double gap(double cost, double reference);
+/// "gap": one definition everywhere (core/gap.hpp), its column naming the reference.
+using pickopt::gap;
 
 using TaskRegistry = Registry<std::shared_ptr<const Task>>;
 /// Every task shipped with pickopt (tasks.cpp).
