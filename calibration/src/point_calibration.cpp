@@ -40,7 +40,7 @@ void flag_suspects(PointCalibration& out, const PointPairs& pairs) {
   }
   if (count)
     out.warnings.push_back(fmt::format("{} pair{} stand{} out from the median residual {:.1f} mm: {}; suspected "
-                                       "outliers (see --ransac, --trim or --loss)",
+                                       "outliers (see the robust options: RANSAC, trimming, a robust loss)",
                                        count, count > 1 ? "s" : "", count > 1 ? "" : "s", 1e3 * med, list));
 }
 

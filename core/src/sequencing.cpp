@@ -62,7 +62,7 @@ SequencingProblem make_problem(std::shared_ptr<const CostModel> model, std::stri
                        "closed, free or 1.." + std::to_string(n));
     if (end_node == start && n > 1)
       throw InputError(where.end, std::to_string(end_node + 1),
-                       "a fixed end equal to the start visits that node twice", "another node, or --end closed");
+                       "a fixed end equal to the start visits that node twice", "another node, or the end rule closed");
   }
   p.start = start;
   p.end = end;

@@ -345,7 +345,7 @@ const OptionTable<BranchAndBoundOptions>& BranchAndBoundOptions::table() {
              "bound for asymmetric costs: assignment (Carpaneto-Toth), 1-tree of the symmetric 2n-node transform, "
              "or auto (the stronger at the root)");
     o.real("default_time_s", &BranchAndBoundOptions::default_time_s, o.closed(0), o.closed(1e9),
-           "wall-time limit in s when --max-time / budget.max_time_s is not given (0 = search until proven: "
+           "wall-time limit in s when the budget sets none (0 = search until proven: "
            "may take hours beyond ~200 nodes); the result then reports the gap");
     return o;
   }();
