@@ -19,18 +19,20 @@ dh:
 # Limits: +-175 deg (controller default). Velocities from the URDF. Gear ratios from the URDF.
 # Accelerations, rated powers and rotor data are ASSUMED (not published): same class as Ma et al.'s
 # RoCR6 (rotor life 1000 h, inner/outer rotor 1000/30 rpm, Ma et al. 2023 section 6).
+# Jerk limits (max_jerk_rad_s3, for the S-curve motion-time model) are ASSUMED (not published):
+# 50 rad/s^3 for the three big joints, 80 rad/s^3 for the wrist.
 joints:
-  - {name: shoulder_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0,
+  - {name: shoulder_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: upperArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0,
+  - {name: upperArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: foreArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0,
+  - {name: foreArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: wrist1_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0,
+  - {name: wrist1_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: wrist2_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0,
+  - {name: wrist2_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: wrist3_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0,
+  - {name: wrist3_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
 base: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
 tool: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}

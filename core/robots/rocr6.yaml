@@ -18,18 +18,20 @@ dh:
   - [180,  0.290,  -90, 0]
   - [-90,  0,        0, 0.075]
   - [90,   0,        0, 0.055]
+# Jerk limits (max_jerk_rad_s3, for the S-curve motion-time model) are ASSUMED (not published):
+# 50 rad/s^3 for the three big joints, 80 rad/s^3 for the wrist.
 joints:
-  - {name: joint1, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0,
+  - {name: joint1, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 200, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: joint2, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0,
+  - {name: joint2, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 200, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: joint3, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0,
+  - {name: joint3, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
      rated_power_w: 118, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: joint4, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0,
+  - {name: joint4, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 59, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: joint5, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0,
+  - {name: joint5, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 59, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
-  - {name: joint6, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0,
+  - {name: joint6, limits_deg: [-175, 175], max_velocity_rad_s: 3.1416, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
      rated_power_w: 59, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000}}
 base: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
 tool: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/options.hpp"
 #include "pickopt/core/yaml_input.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/core/robot_io.hpp"
@@ -79,8 +80,8 @@ struct Reader {
 };
 
 JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& path) {
-  r.only_keys(j, {"name", "limits_deg", "max_velocity_rad_s", "max_acceleration_rad_s2", "rated_power_w",
-                  "gear_ratio", "rotor"},
+  r.only_keys(j, {"name", "limits_deg", "max_velocity_rad_s", "max_acceleration_rad_s2", "max_jerk_rad_s3",
+                  "rated_power_w", "gear_ratio", "rotor"},
               path);
   JointSpec s;
   s.name = r.text(r.require(j, "name", path, "a joint name"), path + ".name");
@@ -97,6 +98,7 @@ JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& pa
   };
   s.max_velocity_rad_s = positive("max_velocity_rad_s", "rad/s");
   s.max_acceleration_rad_s2 = positive("max_acceleration_rad_s2", "rad/s^2");
+  if (j["max_jerk_rad_s3"]) s.max_jerk_rad_s3 = positive("max_jerk_rad_s3", "rad/s^3");  // optional: 0 = unknown
   s.rated_power_w = positive("rated_power_w", "W");
   s.gear_ratio = positive("gear_ratio", "(ratio)");
   const YAML::Node rotor = r.require(j, "rotor", path, "{inner_rated_speed_rpm, outer_rated_speed_rpm, life_h}");
@@ -114,7 +116,7 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
   Reader r{source};
   const YAML::Node root = load_yaml(yaml_text, source);
   if (!root.IsMap()) throw InputError({source, 1, ""}, "", "a robot description must be a YAML mapping");
-  r.only_keys(root, {"name", "description", "convention", "analytic_ik", "reach_m", "dh", "joints", "base", "tool"}, "");
+  r.only_keys(root, {"name", "description", "convention", "analytic_ik", "reach_m", "weight_reference_power_w", "dh", "joints", "base", "tool"}, "");
   RobotModel m;
   m.source = source;
   m.name = r.text(r.require(root, "name", "", "the robot's name"), "name");
@@ -125,6 +127,12 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
   else throw InputError(r.at(root["convention"], "convention"), conv, "unknown D-H convention", "modified, standard");
   if (root["analytic_ik"]) m.analytic_ik = r.flag(root["analytic_ik"], "analytic_ik");
   if (root["reach_m"]) m.reach_m = r.number(root["reach_m"], "reach_m");
+  if (root["weight_reference_power_w"]) {
+    m.weight_reference_power_w = r.number(root["weight_reference_power_w"], "weight_reference_power_w");
+    if (!(m.weight_reference_power_w > 0))
+      throw InputError(r.at(root["weight_reference_power_w"], "weight_reference_power_w"), format_number(m.weight_reference_power_w),
+                       "out of range", "a power > 0 W (Ma et al. 2023 Table 3 divides by 1000 W)");
+  }
 
   const YAML::Node dh = r.require(root, "dh", "", "a list of [alpha deg, a m, theta offset deg, d m] rows");
   if (!dh.IsSequence() || dh.size() == 0)

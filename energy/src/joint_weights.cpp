@@ -1,19 +1,31 @@
 #include "pickopt/energy/joint_weights.hpp"
 
+#include <cmath>
+
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/options.hpp"
 
 namespace pickopt::energy {
 
-Eigen::VectorXd rated_power_weights(const RobotModel& robot) {
+std::string to_string(WeightNormalisation n) { return n == WeightNormalisation::ReferencePower ? "reference-power" : "sum"; }
+
+Eigen::VectorXd rated_power_weights(const RobotModel& robot, WeightNormalisation normalisation) {
   Eigen::VectorXd w(static_cast<Eigen::Index>(robot.joints.size()));
   double total = 0;
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
-    w[static_cast<Eigen::Index>(i)] = robot.joints[i].rated_power_w;
-    total += robot.joints[i].rated_power_w;
+    const double p = robot.joints[i].rated_power_w;
+    if (!std::isfinite(p) || p < 0)
+      throw InputError({robot.source, 0, "joints[" + std::to_string(i) + "].rated_power_w"}, format_number(p), "a rated power must be >= 0",
+                       "a power >= 0 W");
+    w[static_cast<Eigen::Index>(i)] = p;
+    total += p;
   }
   if (!(total > 0))
-    throw InputError({robot.source, 0, "rated_power_w"}, std::to_string(total), "rated powers must sum to a positive value", "> 0 W");
-  return w / total;  // Ma et al. 2023, Table 3
+    throw InputError({robot.source, 0, "rated_power_w"}, format_number(total), "rated powers must sum to a positive value", "> 0 W");
+  if (normalisation == WeightNormalisation::Sum) return w / total;
+  if (!(robot.weight_reference_power_w > 0))
+    throw InputError({robot.source, 0, "weight_reference_power_w"}, format_number(robot.weight_reference_power_w), "out of range", "> 0 W");
+  return w / robot.weight_reference_power_w;  // Ma et al. 2023 Table 3: 200 W -> 0.200, 118 W -> 0.118, 59 W -> 0.059
 }
 
 double rotor_life_angle_deg(double rated_speed_rpm, double life_h) {

@@ -1,6 +1,8 @@
 #include "pickopt/solvers/solver.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "pickopt/core/errors.hpp"
 
@@ -90,6 +92,26 @@ std::string asymmetric_solvers(const SolverRegistry& registry) {
     if (i.capabilities.asymmetric) s += (s.empty() ? "" : ", ") + i.name;
   return s;
 }
+
+/// A result found on a model's pairwise proxy, re-scored with the model's true sequence cost. The solver's proof,
+/// bound and trace are about the proxy: a proof is only reported for the objective that was proven, so the proof
+/// survives only when the proxy is a relaxation and the true cost meets the proxy's certified bound; the bound
+/// survives only for a relaxation; the trace (in the proxy's units) is dropped.
+void rescore(const SequencingProblem& problem, SolverResult& r) {
+  const double proxy_cost = r.cost;
+  r.cost = problem.model->sequence_cost(r.order, problem.closed());
+  r.metrics["proxy_cost"] = proxy_cost;
+  if (!problem.model->pairwise_relaxation()) r.lower_bound = -std::numeric_limits<double>::infinity();
+  r.lower_bound = std::min(r.lower_bound, r.cost);
+  const double tol = 1e-9 * std::max(1.0, std::abs(r.cost));
+  r.proven_optimal = std::isfinite(r.lower_bound) && r.cost <= r.lower_bound + tol;
+  if (r.termination == Termination::ProvenOptimal && !r.proven_optimal) r.termination = Termination::Completed;
+  r.trace.clear();
+  if (!r.message.empty()) r.message += "; ";
+  r.message += r.proven_optimal ? "re-scored with the true cost, which meets the proxy's certified bound"
+                                : "re-scored with the true cost; the proxy's proof and trace do not carry over";
+}
+
 }  // namespace
 
 SolverResult run_solver(const SolverRegistry& registry, const std::string& name, const Settings& settings,
@@ -122,7 +144,7 @@ SolverResult run_solver(const SolverRegistry& registry, const std::string& name,
     r.message = "solver returned an invalid route: " + why;
     return r;
   }
-  if (problem.model && !problem.model->pairwise_exact()) r.cost = problem.model->sequence_cost(r.order, problem.closed());
+  if (problem.model && !problem.model->pairwise_exact()) rescore(problem, r);
   return r;
 }
 

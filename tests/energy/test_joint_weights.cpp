@@ -8,14 +8,27 @@ namespace pickopt::energy {
 namespace {
 
 TEST(JointWeights, RatedPowerWeightsOfRocr6MatchMaTable3) {
+  // Ma et al. 2023 Table 3 prints 0.20, 0.20, 0.118, 0.059, 0.059, 0.059: rated power / 1000 W
   const auto w = rated_power_weights(load_robot("rocr6"));
-  const double total = 200 + 200 + 118 + 59 + 59 + 59;  // 695 W
   ASSERT_EQ(w.size(), 6);
-  EXPECT_NEAR(w[0], 200 / total, 1e-15);
-  EXPECT_NEAR(w[2], 118 / total, 1e-15);
-  EXPECT_NEAR(w[5], 59 / total, 1e-15);
+  const double table3[] = {0.200, 0.200, 0.118, 0.059, 0.059, 0.059};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(w[i], table3[i], 1e-15) << "joint " << i + 1;
+}
+
+TEST(JointWeights, SumNormalisationIsANamedOptionNotMasTable) {
+  const auto w = rated_power_weights(load_robot("rocr6"), WeightNormalisation::Sum);
+  const double total = 200 + 200 + 118 + 59 + 59 + 59;  // 695 W
+  EXPECT_NEAR(w[0], 200 / total, 1e-15);  // 0.2878: 1.44 x Ma's 0.200
   EXPECT_NEAR(w.sum(), 1.0, 1e-15);
-  EXPECT_NEAR(w[0], 0.2878, 5e-5);  // Table 3 prints 0.2878 for joints 1-2
+  EXPECT_EQ(to_string(WeightNormalisation::Sum), "sum");
+}
+
+TEST(JointWeights, TheRobotFileNamesTheReferencePower) {
+  RobotModel r = load_robot("rocr6");
+  r.weight_reference_power_w = 500;
+  EXPECT_NEAR(rated_power_weights(r)[0], 0.4, 1e-15);
+  r.joints[1].rated_power_w = -5;
+  EXPECT_THROW(rated_power_weights(r), InputError);
 }
 
 TEST(JointWeights, ZeroPowersAreRejected) {

@@ -34,6 +34,7 @@ struct JointSpec {
   double upper_rad = M_PI;
   double max_velocity_rad_s = 0;
   double max_acceleration_rad_s2 = 0;
+  double max_jerk_rad_s3 = 0;         ///< 0 = unknown (optional in the robot YAML, absent from URDF)
   double rated_power_w = 0;
   double gear_ratio = 1;
   RotorSpec rotor;
@@ -58,6 +59,9 @@ struct RobotModel {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< world <- robot base
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();  ///< flange <- tool point
   double reach_m = 0;                 ///< documented reach, 0 when unknown
+  /// Joint weights are rated power / this (Ma et al. 2023 Table 3: 200 W -> 0.200, i.e. 1000 W); YAML key
+  /// weight_reference_power_w. energy::rated_power_weights can also normalise by the sum (a named option).
+  double weight_reference_power_w = 1000;
   bool analytic_ik = false;           ///< true when the AUBO/UR-family closed form applies
 
   std::size_t dof() const { return chain.size(); }

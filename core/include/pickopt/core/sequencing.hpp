@@ -24,6 +24,10 @@ class CostModel {
   virtual double cost(std::size_t from, std::size_t to) const = 0;
   virtual std::string kind() const = 0;  ///< e.g. "euclidean-2d", "tsplib:EUC_2D", "matrix"
   virtual bool pairwise_exact() const { return true; }
+  /// True when the pairwise costs are a relaxation of the true cost: for every sequence, the sum of its pairwise
+  /// costs never exceeds sequence_cost(). A bound proven on the pairwise problem then bounds the true optimum too;
+  /// otherwise a re-scored result keeps no bound and no proof (solvers/src/solver.cpp).
+  virtual bool pairwise_relaxation() const { return pairwise_exact(); }
   /// Cost of visiting `order` (node indices); `closed` adds the return to order.front().
   virtual double sequence_cost(const std::vector<int>& order, bool closed) const;
 };
