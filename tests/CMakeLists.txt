@@ -21,6 +21,7 @@ endfunction()
 add_library(pickopt_test_support INTERFACE)
 target_include_directories(pickopt_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(pickopt_test_support INTERFACE pickopt::core GTest::gtest)
+target_compile_definitions(pickopt_test_support INTERFACE PICKOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 pickopt_test_suite(core DEPS pickopt::core)
 pickopt_test_suite(energy DEPS pickopt::energy)

@@ -250,7 +250,7 @@ class TsplibQuality : public ::testing::TestWithParam<TsplibCase> {};
 
 // Gaps measured with seed 1 (Release build): ls from nearest neighbour att48 2.62 %, eil51 0.47 %,
 // berlin52 4.12 %, kroA100 2.52 %; sa at defaults + ls polish berlin52 0.00 %, eil51 2.58 %;
-// aco-pso at defaults eil51 6.34 %; ls with 2000 kicks kroA100 0.00 % (40 ms); ls with 1000 kicks kroA200
+// aco-pso at defaults (Ma's cross-mutation and hybrid update on) eil51 4.23 % (6.34 % without them); ls with 2000 kicks kroA100 0.00 % (40 ms); ls with 1000 kicks kroA200
 // 0.03 %, a280 0.93 %; plain ls a280 5.70 %.
 TEST_P(TsplibQuality, StaysWithinTheStatedGap) {
   const TsplibCase c = GetParam();

@@ -103,6 +103,10 @@ struct AcoPsoOptions {
   double c1 = 1.49445;           ///< cognitive learning factor
   double c2 = 1.49445;           ///< social learning factor
   double vmax = 1.0;             ///< velocity clamp per key
+  // cross-mutation of the particles with the smaller fitness values (Ma 4.1, named without a formula)
+  bool cross_mutation = true;    ///< after each PSO iteration, cross (OX) and mutate (inversion) the worst particles
+  double cross_fraction = 0.5;   ///< share of the swarm, worst current routes, that is cross-mutated
+  double mutation_rate = 1.0;    ///< probability that a crossed particle is also mutated
   int pso_elite = 5;             ///< best distinct PSO routes seeding the pheromone matrix
   // ant-colony stage (Ma et al. 2023 eqs. 4-6: Ant System)
   int ants = 0;                  ///< ants per iteration (0 = n)
@@ -112,6 +116,11 @@ struct AcoPsoOptions {
   double rho = 0.5;              ///< evaporation
   double Q = 1.0;                ///< deposit constant, an ant deposits Q/L on its edges
   int candidates = 20;           ///< candidate list per node (nearest by d)
+  // hybrid ant position update X(t+1) = X(t) + eta dT + eta' d(eta) (Ma 4.1 (1)), read as guided relocations
+  bool hybrid_update = true;     ///< move each built route toward edges of high pheromone change and heuristic
+  double eta = 1.0;              ///< Ma's eta: weight of the (normalised) pheromone change dT
+  double eta_prime = 5.0;        ///< Ma's eta': weight of the (normalised) heuristic information 1/d
+  int hybrid_moves = 0;          ///< relocations per ant and iteration (0 = one full pass over the route)
   std::string polish = "none";   ///< local search applied to the best route at the end
   static const OptionTable<AcoPsoOptions>& table();
   void validate() const {}
@@ -119,14 +128,20 @@ struct AcoPsoOptions {
 
 /// Ma et al.'s hybrid ant colony - particle swarm optimisation (section 4.1, Fig. 7): a PSO stage on a
 /// random-key encoding (a particle is a real vector, one key per free node; sorting the keys gives the
-/// route) makes a coarse search whose best distinct routes initialise the pheromone matrix of an Ant System
-/// stage (transition rule eq. 4, eta = 1/d, evaporation and Q/L deposits eqs. 5-6). Pheromone is
-/// directional on asymmetric costs. Metrics: "pso_cost" (best of the PSO stage), "aco_cost" (before polish).
+/// route), whose worst particles are cross-mutated each iteration (order crossover with a better particle's
+/// best route, inversion mutation), makes a coarse search whose best distinct routes initialise the pheromone
+/// matrix of an Ant System stage (transition rule eq. 4, eta = 1/d, evaporation and Q/L deposits eqs. 5-6) in
+/// which every built route is then moved by Ma's hybrid position update (guided relocations toward edges of
+/// high pheromone change and high 1/d) before it is evaluated and deposits. The discrete readings of what Ma
+/// leave open are documented in aco_pso.cpp and in the option docs; cross_mutation=false and
+/// hybrid_update=false give the plain PSO-seeded Ant System (ablation). Pheromone is directional on asymmetric
+/// costs. Metrics: "pso_cost" (best of the PSO stage), "aco_cost" (before polish), "cross_mutations"
+/// (particles crossed), "guided_moves" (relocations applied by the position update).
 class AcoPsoSolver final : public Solver {
  public:
   static constexpr const char* kName = "aco-pso";
   static constexpr const char* kSummary =
-      "hybrid ant colony / particle swarm of Ma et al. 2023 (PSO routes seed the Ant System pheromone)";
+      "hybrid ant colony / particle swarm of Ma et al. 2023 (cross-mutated PSO seeds the pheromone; guided ant moves)";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = false}; }
   using Options = AcoPsoOptions;
   explicit AcoPsoSolver(Options o) : o_(validated(std::move(o))) {}

@@ -1,0 +1,78 @@
+#pragma once
+// Joint-space picking plans end to end (issue 10; `pickopt plan` and, later, the `plan` task): a scene
+// (core/picking.hpp) -> IK cycles -> the plan problem under an objective -> a method -> the plan with its totals.
+//
+// Objectives (the segment cost the method minimises):
+//   joint-weighted  Ma et al. 2023 4.2: sum_i w_i |delta theta_i|, w = rated power / reference power (Table 3)
+//   time            synchronised joint motion time (energy/motion_time.hpp), the pick segment at V1 / k (Ma eq. 3)
+//   distance        straight-line travel of the tool point between waypoints (m)
+// Methods: multi-weight (Ma's greedy, 4.2), multi-weight+dp (its order with the exact branches), exact (order and
+// branches by dynamic programming: proven optimal for the objective), or any sequencing solver (sa, ls, bnb, ...)
+// on the plan's pairwise relaxation, re-scored with the exact branches (a proof survives only when the true cost
+// meets the relaxation's bound).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pickopt/core/options.hpp"
+#include "pickopt/core/picking.hpp"
+#include "pickopt/energy/joint_weights.hpp"
+#include "pickopt/energy/motion_time.hpp"
+#include "pickopt/solvers/joint_plan.hpp"
+#include "pickopt/solvers/solver.hpp"
+
+namespace pickopt::experiments {
+
+/// The objective names, in order.
+const std::vector<std::string>& plan_objectives();
+/// The method names: the plan's own, then every registered sequencing solver.
+std::vector<std::string> plan_methods();
+
+struct PlanRequest {
+  std::string method = "multi-weight";
+  std::string objective = "joint-weighted";
+  Settings settings;                   ///< a sequencing solver's options (or the exact plan's max_n, max_memory_gib)
+  std::uint64_t seed = 1;
+  std::uint64_t stream = 0;
+  solvers::Budget budget;
+  energy::MotionOptions motion;        ///< approach and drop-off segments (Ma's V1)
+  double speed_ratio_k = 10;           ///< Ma eq. 3: V1 = k V2 for the pick segment
+  energy::WeightNormalisation weights = energy::WeightNormalisation::ReferencePower;
+  InputError::Where method_where{"command line", 0, "--solver"};
+  InputError::Where objective_where{"command line", 0, "--objective"};
+  InputError::Where k_where{"command line", 0, "--k"};
+};
+
+/// Totals of a plan, whatever it was optimised for.
+struct PlanTotals {
+  double distance_m = 0;                 ///< tool-point straight-line travel through every waypoint from the start
+  double weighted_joint_cost_rad = 0;    ///< sum_i w_i |delta theta_i| with theta in radians
+  double weighted_joint_cost_deg = 0;    ///< the same in degrees (Ma Tables 4-6's unit)
+  double motion_time_s = 0;              ///< sum of synchronised segment times (pick segments at V1 / k)
+  double dwell_s = 0;                    ///< scene dwell per fruit x fruits
+  double task_time_s = 0;                ///< motion + dwell
+};
+
+struct PlanOutcome {
+  PickCycles cycles;
+  solvers::JointPlan plan;
+  std::vector<JointVector> exit_configs;  ///< per visit: the drop-off branch (or the pick branch without drop-off)
+  PlanTotals totals;
+  std::string method, objective;
+  bool proven_optimal = false;           ///< for `objective`, over every order and branch
+  double objective_value = 0;            ///< the plan's cost under the objective
+  double lower_bound = -std::numeric_limits<double>::infinity();
+  double runtime_s = 0;
+  std::uint64_t evaluations = 0;
+  std::string termination, message;
+};
+
+/// Check method, objective and options (InputError at the request's locations) before any IK.
+void check_plan_request(const PickScene& scene, const PlanRequest& request);
+/// Build the cycles and plan. InfeasibleError when no fruit is reachable (the unreachable ones are in the message).
+PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& request);
+/// The JSON contract of `pickopt plan` (experiments/README or issue 10): order as 1-based fruit rows, waypoints in
+/// radians (and degrees), totals, unreachable fruits, proof, rounds for multi-weight.
+nlohmann::json plan_json(const PickScene& scene, const PlanOutcome& outcome);
+
+}  // namespace pickopt::experiments

@@ -1,0 +1,229 @@
+// Joint-space picking plans end to end (plan.hpp).
+#include "pickopt/experiments/plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pickopt/core/errors.hpp"
+
+namespace pickopt::experiments {
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = 180.0 / M_PI;
+
+bool own_method(const std::string& m) { return m == "multi-weight" || m == "multi-weight+dp" || m == "exact"; }
+
+/// The exact plan's options from settings (max_n, max_memory_gib); other keys are errors.
+solvers::ExactPlanOptions exact_options(const Settings& settings) {
+  solvers::ExactPlanOptions o;
+  for (const auto& s : settings) {
+    if (s.key == "max_n") o.max_n = static_cast<std::size_t>(parse_unsigned(s.value, s.where, 1, 30));
+    else if (s.key == "max_memory_gib") o.max_memory_gib = parse_real(s.value, s.where, 1e-6, 1e6);
+    else throw InputError(s.where, s.key, "unknown option of the exact plan" + did_you_mean(s.key, {"max_n", "max_memory_gib"}),
+                          "max_n (1..30, default 16), max_memory_gib (default 2)");
+  }
+  return o;
+}
+
+struct Segmenter {
+  const PickScene& scene;
+  Eigen::VectorXd weights;
+  energy::MotionOptions approach, pick;
+
+  double time(const JointVector& a, const JointVector& b, solvers::Segment kind) const {
+    return energy::segment_time(scene.robot, a, b, kind == solvers::Segment::Pick ? pick : approach).time_s;
+  }
+  double distance(const JointVector& a, const JointVector& b) const {
+    return (fk(scene.robot, a).translation() - fk(scene.robot, b).translation()).norm();
+  }
+  solvers::SegmentCost cost(const std::string& objective) const {
+    if (objective == "joint-weighted") return solvers::weighted_joint_cost(weights);
+    if (objective == "time") return [this](const JointVector& a, const JointVector& b, solvers::Segment k) { return time(a, b, k); };
+    return [this](const JointVector& a, const JointVector& b, solvers::Segment) { return distance(a, b); };
+  }
+};
+
+PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const solvers::JointPlanProblem& p, const solvers::JointPlan& plan,
+                     const Segmenter& seg) {
+  PlanTotals t;
+  JointVector at = scene.initial;
+  auto add = [&](const JointVector& to, solvers::Segment kind) {
+    t.distance_m += seg.distance(at, to);
+    t.weighted_joint_cost_rad += weighted_joint_distance(at, to, seg.weights);
+    t.motion_time_s += seg.time(at, to, kind);
+    at = to;
+  };
+  for (const auto& v : plan.visits) {
+    const PickCycle& c = cycles.cycles[v.cycle];
+    add(c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)], solvers::Segment::Approach);
+    add(c.pick.branches[static_cast<std::size_t>(v.pick_branch)], solvers::Segment::Pick);
+    if (!cycles.drop_offs.empty()) add(p.state_config(v.exit_state), solvers::Segment::DropOff);
+  }
+  t.weighted_joint_cost_deg = t.weighted_joint_cost_rad * kDeg;
+  t.dwell_s = scene.dwell_s * static_cast<double>(plan.visits.size());
+  t.task_time_s = t.motion_time_s + t.dwell_s;
+  return t;
+}
+
+json angles(const JointVector& q, double scale) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < q.size(); ++i) a.push_back(q[i] * scale);
+  return a;
+}
+
+}  // namespace
+
+const std::vector<std::string>& plan_objectives() {
+  static const std::vector<std::string> o{"joint-weighted", "time", "distance"};
+  return o;
+}
+
+std::vector<std::string> plan_methods() {
+  std::vector<std::string> m{"multi-weight", "multi-weight+dp", "exact"};
+  for (const auto& s : solvers::SolverRegistry::builtin().name_list()) m.push_back(s);
+  return m;
+}
+
+void check_plan_request(const PickScene& scene, const PlanRequest& q) {
+  const auto& objectives = plan_objectives();
+  if (std::find(objectives.begin(), objectives.end(), q.objective) == objectives.end())
+    throw InputError(q.objective_where, q.objective, "unknown objective" + did_you_mean(q.objective, objectives),
+                     fmt::format("{}", fmt::join(objectives, ", ")));
+  const auto methods = plan_methods();
+  if (std::find(methods.begin(), methods.end(), q.method) == methods.end())
+    throw InputError(q.method_where, q.method, "unknown plan method" + did_you_mean(q.method, methods), fmt::format("{}", fmt::join(methods, ", ")));
+  if (q.method == "exact") exact_options(q.settings);
+  else if (!own_method(q.method)) solvers::SolverRegistry::builtin().create(q.method, q.settings, q.method_where);
+  else if (!q.settings.empty()) throw InputError(q.settings.front().where, q.settings.front().key, q.method + " has no options", "no --set");
+  energy::validate(q.motion);
+  energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where);
+  energy::rated_power_weights(scene.robot, q.weights);
+  // the totals report the motion time whatever the objective: every joint's limits must be usable
+  const JointVector z = JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
+  energy::segment_time(scene.robot, z, JointVector::Constant(z.size(), 0.1), q.motion);
+}
+
+PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
+  check_plan_request(scene, q);
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanOutcome out;
+  out.method = q.method;
+  out.objective = q.objective;
+  out.cycles = build_pick_cycles(scene);
+  if (out.cycles.cycles.empty()) {
+    std::string why;
+    for (const auto& u : out.cycles.unreachable) why += (why.empty() ? "" : "; ") + ("fruit " + u.id + ": " + u.reason);
+    throw InfeasibleError(fmt::format("{}: no fruit is reachable by {} ({})", scene.source, scene.robot.name, why));
+  }
+  const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
+                      energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
+  auto problem = std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, seg.cost(q.objective));
+  if (q.method == "multi-weight") {
+    out.plan = solvers::multi_weight(*problem);
+    out.termination = "completed";
+  } else if (q.method == "multi-weight+dp") {
+    const auto greedy = solvers::multi_weight(*problem);
+    out.plan = solvers::branch_dp(*problem, greedy.order());
+    out.plan.rounds = greedy.rounds;
+    out.plan.evaluations += greedy.evaluations;
+    out.termination = "completed";
+  } else if (q.method == "exact") {
+    out.plan = solvers::exact_plan(*problem, q.budget, exact_options(q.settings));
+    out.termination = out.plan.proven_optimal ? "proven_optimal" : "max_time";
+  } else {
+    std::vector<std::string> ids;
+    for (const auto& f : scene.fruits) ids.push_back(f.id);
+    const SequencingProblem sp = solvers::joint_plan_sequencing_problem(problem, ids);
+    const solvers::SolverResult r =
+        solvers::run_solver(solvers::SolverRegistry::builtin(), q.method, q.settings, sp, q.budget, q.seed, q.stream, q.method_where);
+    if (r.termination == solvers::Termination::Failed) throw InfeasibleError(q.method + " failed on the plan: " + r.message);
+    out.plan = solvers::plan_from_route(*problem, r.order);
+    out.plan.proven_optimal = r.proven_optimal;
+    out.plan.lower_bound = r.lower_bound;
+    out.plan.evaluations += r.evaluations;
+    out.plan.message = r.message;
+    out.termination = solvers::to_string(r.termination);
+  }
+  out.proven_optimal = out.plan.proven_optimal;
+  out.objective_value = out.plan.cost;
+  out.lower_bound = out.plan.lower_bound;
+  out.evaluations = out.plan.evaluations;
+  out.message = out.plan.message;
+  out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg);
+  for (const auto& v : out.plan.visits) out.exit_configs.push_back(problem->state_config(v.exit_state));
+  out.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+json plan_json(const PickScene& scene, const PlanOutcome& o) {
+  json order = json::array(), fruits = json::array();
+  for (const auto& v : o.plan.visits) {
+    const PickCycle& c = o.cycles.cycles[v.cycle];
+    order.push_back(c.fruit + 1);  // 1-based row of the fruit file
+    const JointVector& pre = c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)];
+    const JointVector& pick = c.pick.branches[static_cast<std::size_t>(v.pick_branch)];
+    json wp{{"pre_pick", angles(pre, 1)}, {"pick", angles(pick, 1)}};
+    json deg{{"pre_pick", angles(pre, kDeg)}, {"pick", angles(pick, kDeg)}};
+    if (!o.cycles.drop_offs.empty()) {
+      const JointVector& q = o.exit_configs.at(fruits.size());
+      wp["drop_off"] = angles(q, 1);
+      deg["drop_off"] = angles(q, kDeg);
+    } else {
+      wp["drop_off"] = json::array();  // continuous picking: the fruit leaves through the end-effector
+      deg["drop_off"] = json::array();
+    }
+    json f{{"id", scene.fruits[c.fruit].id},
+           {"row", c.fruit + 1},
+           {"waypoints", wp},
+           {"waypoints_deg", deg},
+           {"branches", {{"pre_pick", v.pre_branch}, {"pick", v.pick_branch}}},
+           {"cost", v.cost}};
+    if (scene.fruits[c.fruit].mass_g > 0) f["mass_g"] = scene.fruits[c.fruit].mass_g;
+    if (!scene.drop_offs.empty()) f["drop_off"] = scene.drop_offs[c.drop_off].name;
+    fruits.push_back(f);
+  }
+  json unreachable = json::array();
+  for (const auto& u : o.cycles.unreachable) unreachable.push_back({{"id", u.id}, {"row", u.fruit + 1}, {"reason", u.reason}});
+  json j{{"solver", o.method},
+         {"objective", o.objective},
+         {"objective_value", o.objective_value},
+         {"order", order},
+         {"fruits", fruits},
+         {"totals",
+          {{"distance_m", o.totals.distance_m},
+           {"weighted_joint_cost", o.totals.weighted_joint_cost_deg},
+           {"weighted_joint_cost_unit", "weight x degrees (Ma et al. 2023 Tables 4-6)"},
+           {"weighted_joint_cost_rad", o.totals.weighted_joint_cost_rad},
+           {"motion_time_s", o.totals.motion_time_s},
+           {"dwell_s", o.totals.dwell_s},
+           {"task_time_s", o.totals.task_time_s}}},
+         {"unreachable", unreachable},
+         {"proven_optimal", o.proven_optimal},
+         {"proven_for", o.proven_optimal ? o.objective : ""},
+         {"robot", scene.robot.name},
+         {"approach", to_string(scene.approach)},
+         {"runtime_s", o.runtime_s},
+         {"evaluations", o.evaluations},
+         {"termination", o.termination}};
+  if (std::isfinite(o.lower_bound)) j["lower_bound"] = o.lower_bound;
+  if (!o.message.empty()) j["message"] = o.message;
+  if (!o.plan.rounds.empty()) {
+    json rounds = json::array();
+    const bool weighted = o.objective == "joint-weighted";
+    for (const auto& r : o.plan.rounds)
+      rounds.push_back({{"round", r.round},
+                        {"fruit", scene.fruits[o.cycles.cycles[r.cycle].fruit].id},
+                        {"row", o.cycles.cycles[r.cycle].fruit + 1},
+                        {"weight", weighted ? r.weight * kDeg : r.weight},
+                        {"combinations", r.combinations}});
+    j["rounds"] = rounds;
+    j["rounds_unit"] = weighted ? "weight x degrees (Ma Tables 4-6)" : o.objective == "time" ? "s" : "m";
+  }
+  return j;
+}
+
+}  // namespace pickopt::experiments
