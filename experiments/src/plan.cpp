@@ -17,15 +17,9 @@ constexpr double kDeg = 180.0 / M_PI;
 
 bool own_method(const std::string& m) { return m == "multi-weight" || m == "multi-weight+dp" || m == "exact"; }
 
-/// The exact plan's options from settings (max_n, max_memory_gib); other keys are errors.
 solvers::ExactPlanOptions exact_options(const Settings& settings) {
   solvers::ExactPlanOptions o;
-  for (const auto& s : settings) {
-    if (s.key == "max_n") o.max_n = static_cast<std::size_t>(parse_unsigned(s.value, s.where, 1, 30));
-    else if (s.key == "max_memory_gib") o.max_memory_gib = parse_real(s.value, s.where, 1e-6, 1e6);
-    else throw InputError(s.where, s.key, "unknown option of the exact plan" + did_you_mean(s.key, {"max_n", "max_memory_gib"}),
-                          "max_n (1..30, default 16), max_memory_gib (default 2)");
-  }
+  exact_plan_options_table().apply(o, settings);
   return o;
 }
 
@@ -77,14 +71,33 @@ json angles(const JointVector& q, double scale) {
 
 }  // namespace
 
+const OptionTable<solvers::ExactPlanOptions>& exact_plan_options_table() {
+  using T = OptionTable<solvers::ExactPlanOptions>;
+  static const T t = T()
+                         .integer("max_n", &solvers::ExactPlanOptions::max_n, 1, 30, "largest number of reachable fruits (2^n x states values)")
+                         .real("max_memory_gib", &solvers::ExactPlanOptions::max_memory_gib, T::open(0), T::closed(1e6),
+                               "largest table, GiB");
+  return t;
+}
+
+std::vector<MethodInfo> plan_method_infos() {
+  std::vector<MethodInfo> m{{"multi-weight", "Ma et al. 2023 4.2: the fruit with the smallest weighted value over all branch combinations, round by round", {}},
+                            {"multi-weight+dp", "multi-weight's order with the exact IK branches (dynamic programming over the order)", {}},
+                            {"exact", "order and branches by dynamic programming over fruit subsets x arm states: proven optimal", exact_plan_options_table().describe()}};
+  for (const auto& s : solvers::SolverRegistry::builtin().list())
+    if (s.capabilities.asymmetric)  // the plan's pairwise costs are asymmetric
+      m.push_back({s.name, s.summary + " (on the plan's pairwise relaxation, re-scored with the exact branches)", s.options});
+  return m;
+}
+
 const std::vector<std::string>& plan_objectives() {
   static const std::vector<std::string> o{"joint-weighted", "time", "distance"};
   return o;
 }
 
 std::vector<std::string> plan_methods() {
-  std::vector<std::string> m{"multi-weight", "multi-weight+dp", "exact"};
-  for (const auto& s : solvers::SolverRegistry::builtin().name_list()) m.push_back(s);
+  std::vector<std::string> m;
+  for (const auto& info : plan_method_infos()) m.push_back(info.name);
   return m;
 }
 

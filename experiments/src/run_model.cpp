@@ -206,10 +206,9 @@ RunPlan make_plan(const ExperimentDescriptor& d) {
                       {"problem", scenario_j},
                       {"repetition", r},
                       {"master_seed", e.run.seed}};
-        if (d.task == "sequence") {  // the solver budget and the bound belong to sequencing runs
+        if (d.task == "sequence" || d.task == "plan")  // the solver budget belongs to sequencing and plan runs
           run.config["budget"] = {{"max_evaluations", e.run.budget.max_evaluations}, {"max_time_s", e.run.budget.max_time_s}};
-          run.config["bound"] = e.run.bound;
-        }
+        if (d.task == "sequence") run.config["bound"] = e.run.bound;
         run.stream = fnv1a64(dump(run.config));
         run.id = hex64(run.stream);
         if (const auto it = line_of_id.find(run.stream); it != line_of_id.end()) {
@@ -237,7 +236,7 @@ RunPlan make_plan(const ExperimentDescriptor& d) {
                    {"outputs", {{"trace", d.trace}, {"route", d.route}}},
                    {"entries", entries},
                    {"runs", plan.runs.size()}};
-  if (d.task == "sequence") {
+  if (d.task == "sequence" || d.task == "plan") {
     const auto& b = d.entries.front().run.budget;
     plan.resolved["budget"] = {{"max_evaluations", b.max_evaluations}, {"max_time_s", b.max_time_s}};
   }

@@ -14,6 +14,9 @@
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/core/rng.hpp"
 #include "pickopt/core/workspace.hpp"
+#include "pickopt/core/picking.hpp"
+#include "pickopt/core/text_io.hpp"
+#include "pickopt/experiments/plan.hpp"
 #include "pickopt/experiments/problem_source.hpp"
 #include "pickopt/experiments/solve_runs.hpp"
 #include "pickopt/experiments/task.hpp"
@@ -93,6 +96,63 @@ std::pair<Settings, Settings> split_settings(const OptionTable<P>& pipeline, con
   return {own, method};
 }
 
+// ---- fruit generators (sequence and plan) ----------------------------------------------------------------------
+
+/// `params` followed by the generate.* parameters of core/fruits.hpp's generators (defaults: Zhang's 0.8 m disc
+/// 0.6 m up).
+std::vector<ScenarioParam> with_generator_params(std::vector<ScenarioParam> params, const char* radius = "0.8", const char* height = "0.6") {
+  const std::vector<ScenarioParam> g{
+      required(integer("generate.fruits", "", 1, static_cast<double>(max_problem_nodes()), "number of fruits")),
+      choice("generate.shape", "disc", {"disc", "rectangle", "clusters", "trellis"}, "generator (core/fruits.hpp)"),
+      when(real("generate.radius_m", radius, 0, true, "disc radius (Zhang 2024 section 4.1: 0.8 m)"), "generate.shape", {"disc", "clusters"}),
+      real("generate.height_m", height, -1e6, false, "picking plane height (trellis: lowest wire)", 1e6),
+      when(real("generate.width_m", "1.2", 0, true, "extent along y"), "generate.shape", {"rectangle", "trellis"}),
+      when(real("generate.depth_m", "0.8", 0, true, "extent along x"), "generate.shape", {"rectangle"}),
+      when(integer("generate.clusters", "5", 1, 100000, "number of bunches"), "generate.shape", {"clusters"}),
+      when(real("generate.cluster_radius_m", "0.08", 0, true, "bunch radius"), "generate.shape", {"clusters"}),
+      when(integer("generate.rows", "3", 1, 10000, "trellis wires"), "generate.shape", {"trellis"}),
+      when(real("generate.row_spacing_m", "0.25", 0, true, "vertical wire spacing"), "generate.shape", {"trellis"}),
+      when(real("generate.distance_m", "0.6", 0, true, "the wall's distance along x"), "generate.shape", {"trellis"}),
+      when(real("generate.jitter_m", "0.02", 0, false, "uniform jitter in x and z", 1e3), "generate.shape", {"trellis"}),
+      integer("generate.seed", "2024", 0, 1.8e19, "scene seed (fruit positions)"),
+  };
+  params.insert(params.begin() + std::min<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(params.size())), g.begin(), g.end());
+  return params;
+}
+
+/// The generator part of a ProblemSpec from a scenario whose source is `generate`.
+void fill_generator(const Scenario& s, ProblemSpec& spec) {
+  spec.generate_n = s.count("generate.fruits");
+  spec.shape = s.text("generate.shape");
+  spec.height_m = s.real("generate.height_m");
+  spec.scene_seed = s.count("generate.seed");
+  auto get = [&](const char* k, double& v) { if (s.has(k)) v = s.real(k); };
+  auto get_n = [&](const char* k, std::size_t& v) { if (s.has(k)) v = s.count(k); };
+  get("generate.radius_m", spec.radius_m);
+  get("generate.width_m", spec.width_m);
+  get("generate.depth_m", spec.depth_m);
+  get_n("generate.clusters", spec.clusters);
+  get("generate.cluster_radius_m", spec.cluster_radius_m);
+  get_n("generate.rows", spec.rows);
+  get("generate.row_spacing_m", spec.row_spacing_m);
+  get("generate.distance_m", spec.distance_m);
+  get("generate.jitter_m", spec.jitter_m);
+}
+
+/// A robot named in a scenario: a shipped name, or a file relative to the descriptor.
+RobotModel scenario_robot(const Scenario& s, const std::string& key) {
+  std::string robot = s.text(key);
+  if (robot.find('/') != std::string::npos || robot.find(".yaml") != std::string::npos) {
+    const std::filesystem::path path(robot);
+    if (!path.is_absolute()) robot = (std::filesystem::path(s.base_dir) / path).lexically_normal().string();
+  }
+  try {
+    return load_robot(robot);
+  } catch (const InputError& e) {
+    throw InputError(s.where_of(key), s.text(key), "unknown robot", "a shipped robot name or a robot YAML file (" + std::string(e.what()) + ")");
+  }
+}
+
 // ---- sequence ------------------------------------------------------------------------------------------------
 
 struct SequencePrepared final : Prepared {
@@ -122,28 +182,15 @@ class SequenceTask final : public Task {
   std::vector<std::string> entry_keys() const override { return {"bound"}; }
   const ScenarioSchema& scenario() const override {
     static const ScenarioSchema schema(
-        {
+        with_generator_params({
             param("instance", Type::File, "", "TSPLIB .tsp file"),
             param("fruits", Type::File, "", "fruit CSV (id,x,y,z[,mass_g], metres)"),
-            required(integer("generate.fruits", "", 1, static_cast<double>(max_problem_nodes()), "number of fruits")),
-            choice("generate.shape", "disc", {"disc", "rectangle", "clusters", "trellis"}, "generator (core/fruits.hpp)"),
-            when(real("generate.radius_m", "0.8", 0, true, "disc radius (Zhang 2024 section 4.1: 0.8 m)"), "generate.shape", {"disc", "clusters"}),
-            real("generate.height_m", "0.6", -1e6, false, "picking plane height (trellis: lowest wire)", 1e6),
-            when(real("generate.width_m", "1.2", 0, true, "extent along y"), "generate.shape", {"rectangle", "trellis"}),
-            when(real("generate.depth_m", "0.8", 0, true, "extent along x"), "generate.shape", {"rectangle"}),
-            when(integer("generate.clusters", "5", 1, 100000, "number of bunches"), "generate.shape", {"clusters"}),
-            when(real("generate.cluster_radius_m", "0.08", 0, true, "bunch radius"), "generate.shape", {"clusters"}),
-            when(integer("generate.rows", "3", 1, 10000, "trellis wires"), "generate.shape", {"trellis"}),
-            when(real("generate.row_spacing_m", "0.25", 0, true, "vertical wire spacing"), "generate.shape", {"trellis"}),
-            when(real("generate.distance_m", "0.6", 0, true, "the wall's distance along x"), "generate.shape", {"trellis"}),
-            when(real("generate.jitter_m", "0.02", 0, false, "uniform jitter in x and z", 1e3), "generate.shape", {"trellis"}),
-            integer("generate.seed", "2024", 0, 1.8e19, "scene seed (fruit positions)"),
             only(choice("metric", "2d", {"2d", "3d"}, "travel metric: 2d (x, y: Zhang ignores z) or 3d"), {"fruits", "generate"}),
             param("start", Type::Text, "", "id of the node that must come first (empty: any)"),
             param("end", Type::Text, "closed", "closed | free | a node id"),
             real("optimum", "", 0, true,
                  "proven optimal cost, for gap_to_optimum (default: optima.csv or open_path_optima.csv beside a TSPLIB instance)"),
-        },
+        }),
         {"instance", "fruits", "generate"},
         {{"instance", "a TSPLIB instance"}, {"fruits", "a fruit file"}, {"generate", "a generated fruit set"}});
     return schema;
@@ -153,23 +200,7 @@ class SequenceTask final : public Task {
     ProblemSpec spec;
     if (s.source == "instance") spec.instance = s.text("instance");
     if (s.source == "fruits") spec.fruits = s.text("fruits");
-    if (s.source == "generate") {
-      spec.generate_n = s.count("generate.fruits");
-      spec.shape = s.text("generate.shape");
-      spec.height_m = s.real("generate.height_m");
-      spec.scene_seed = s.count("generate.seed");
-      auto get = [&](const char* k, double& v) { if (s.has(k)) v = s.real(k); };
-      auto get_n = [&](const char* k, std::size_t& v) { if (s.has(k)) v = s.count(k); };
-      get("generate.radius_m", spec.radius_m);
-      get("generate.width_m", spec.width_m);
-      get("generate.depth_m", spec.depth_m);
-      get_n("generate.clusters", spec.clusters);
-      get("generate.cluster_radius_m", spec.cluster_radius_m);
-      get_n("generate.rows", spec.rows);
-      get("generate.row_spacing_m", spec.row_spacing_m);
-      get("generate.distance_m", spec.distance_m);
-      get("generate.jitter_m", spec.jitter_m);
-    }
+    if (s.source == "generate") fill_generator(s, spec);
     if (s.has("metric")) spec.metric = s.text("metric");
     if (s.has("start")) spec.start = s.text("start");
     spec.end = s.text("end");
@@ -618,16 +649,7 @@ class WorkspaceTask final : public Task {
   }
   std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>*) const override {
     auto p = std::make_shared<WorkspacePrepared>();
-    std::string robot = s.text("robot");
-    if (robot.find('/') != std::string::npos || robot.find(".yaml") != std::string::npos) {
-      const std::filesystem::path path(robot);
-      if (!path.is_absolute()) robot = (std::filesystem::path(s.base_dir) / path).lexically_normal().string();
-    }
-    try {
-      p->robot = load_robot(robot);
-    } catch (const InputError& e) {
-      throw InputError(s.where_of("robot"), s.text("robot"), "unknown robot", "a shipped robot name or a robot YAML file (" + std::string(e.what()) + ")");
-    }
+    p->robot = scenario_robot(s, "robot");
     p->height_m = s.real("plane_height_m");
     return p;
   }
@@ -659,6 +681,147 @@ class WorkspaceTask final : public Task {
   }
 };
 
+
+// ---- plan (joint-space picking plans, issue 10) -----------------------------------------------------------------
+
+struct PlanPrepared final : Prepared {
+  PickScene scene;
+};
+
+class PlanTask final : public Task {
+ public:
+  static constexpr const char* kName = "plan";
+  static constexpr const char* kSummary =
+      "joint-space picking plan: order and IK branches (Ma's multiple weighting, exact DP, or any solver); weighted joint cost, motion time";
+  using Options = NoOptions;
+  explicit PlanTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "method"; }
+  std::string method_kind() const override { return "plan method"; }
+  std::vector<std::string> headline_metrics() const override {
+    return {"objective_value", "weighted_joint_cost", "motion_time_s", "task_time_s", "runtime_s"};
+  }
+  std::vector<MethodInfo> methods() const override { return plan_method_infos(); }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    const auto names = plan_methods();
+    if (std::find(names.begin(), names.end(), method) == names.end())
+      throw InputError(fallback, method, "unknown plan method" + did_you_mean(method, names), fmt::format("{}", fmt::join(names, ", ")));
+    if (method == "exact") {
+      check_settings_at([](const Settings& s) { solvers::ExactPlanOptions o; exact_plan_options_table().apply(o, s); }, settings, fallback);
+    } else if (method == "multi-weight" || method == "multi-weight+dp") {
+      if (!settings.empty()) throw InputError(settings.front().where, settings.front().key, method + " has no options", "no set:");
+    } else {
+      check_settings_at([&](const Settings& s) { solvers::SolverRegistry::builtin().create(method, s); }, settings, fallback);
+    }
+  }
+  const ScenarioSchema& scenario() const override {
+    static const std::vector<std::string> own{"fruits", "generate"};
+    static const ScenarioSchema schema(
+        with_generator_params(
+            {
+                param("scene", Type::File, "", "scene YAML (robot, fruits, approach, pre_pick_offset_m, drop_off_m or drop_offs + grades, initial_deg, dwell_s)"),
+                param("fruits", Type::File, "", "fruit CSV (id,x,y,z[,mass_g], metres, base frame)"),
+                only(param("robot", Type::Text, "aubo_i5", "a shipped robot name or a robot YAML file"), own),
+                only(choice("approach", "horizontal", {"horizontal", "vertical-up"}, "tool approach at the fruit (Ma 3.1 horizontal; Zhang Fig. 21b vertical-up)"), own),
+                only(real("pre_pick_offset_m", "0.02", 0, false, "pre-pick distance along the approach (Ma: 1-3 cm indoors)", 10), own),
+                only(param("drop_off_m", Type::Text, "0,-0.385,0.3", "drop-off x,y,z in m (tool down), or none: continuous picking (Zhang's end-picker)"), own),
+                only(real("dwell_s", "0", 0, false, "end-effector time per fruit beyond the motion (Zhang Table 5: ~10 s)", 1e6), own),
+                only(param("initial_deg", Type::Text, "", "initial joint angles in degrees, comma-separated (empty: all zeros, Ma 4.2.1)"), own),
+                choice("objective", "joint-weighted", plan_objectives(), "what the method minimises: Ma's weighted joint travel, motion time, tool travel"),
+                real("k", "10", 1, false, "Ma eq. 3: the pick segment at the joint speed limits / k", 1e6),
+                choice("profile", "trapezoid", {"trapezoid", "s-curve"}, "joint velocity profile for the motion time"),
+                choice("weights", "reference-power", {"reference-power", "sum"}, "joint weights: P / 1000 W (Ma Table 3) or P / sum P"),
+            },
+            "0.5", "0.4"),
+        {"scene", "fruits", "generate"},
+        {{"scene", "a scene file"}, {"fruits", "a fruit file"}, {"generate", "a generated fruit set"}});
+    return schema;
+  }
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>* warnings) const override {
+    auto p = std::make_shared<PlanPrepared>();
+    PickScene& scene = p->scene;
+    if (s.source == "scene") {
+      scene = read_pick_scene(s.text("scene"));
+      return p;
+    }
+    scene.source = s.where_of(s.source == "generate" ? "generate.fruits" : "fruits").file;
+    scene.robot = scenario_robot(s, "robot");
+    if (s.source == "fruits") {
+      scene.fruits = read_fruits_csv(s.text("fruits"));
+      if (warnings) {
+        const auto w = fruit_plausibility_warnings(scene.fruits, s.text("fruits"));
+        warnings->insert(warnings->end(), w.begin(), w.end());
+      }
+    } else {
+      ProblemSpec spec;
+      fill_generator(s, spec);
+      scene.fruits = generate_fruits(spec);
+    }
+    scene.approach = s.text("approach") == "vertical-up" ? Approach::VerticalUp : Approach::Horizontal;
+    scene.pre_pick_offset_m = s.real("pre_pick_offset_m");
+    scene.dwell_s = s.real("dwell_s");
+    const std::string drop = s.text("drop_off_m");
+    if (drop != "none") {
+      const auto cells = split_trimmed(drop, ',');
+      if (cells.size() != 3) throw InputError(s.where_of("drop_off_m"), drop, "expected x,y,z", "three numbers in metres, or none");
+      Eigen::Vector3d d;
+      for (int i = 0; i < 3; ++i) d[i] = parse_real(cells[static_cast<std::size_t>(i)], s.where_of("drop_off_m"), -1e3, 1e3);
+      scene.drop_offs.push_back({"drop-off", d});
+    }
+    scene.initial = JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
+    if (s.has("initial_deg")) {
+      const auto cells = split_trimmed(s.text("initial_deg"), ',');
+      if (cells.size() != scene.robot.dof())
+        throw InputError(s.where_of("initial_deg"), s.text("initial_deg"), fmt::format("expected {} angles", scene.robot.dof()), "degrees, comma-separated");
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        scene.initial[static_cast<Eigen::Index>(i)] = parse_real(cells[i], s.where_of("initial_deg"), -1e4, 1e4) * M_PI / 180.0;
+    }
+    check_pick_scene(scene, s.where_of(s.source == "generate" ? "generate.fruits" : "fruits"));
+    return p;
+  }
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& p = static_cast<const PlanPrepared&>(prepared);
+    const json& c = q.config;
+    const json& sc = c["problem"];
+    PlanRequest req;
+    req.method = c["method"].get<std::string>();
+    req.objective = sc["objective"].get<std::string>();
+    req.settings = q.settings;
+    req.seed = q.seed;
+    req.stream = q.stream;
+    req.budget.max_evaluations = c["budget"]["max_evaluations"].get<std::uint64_t>();
+    req.budget.max_time_s = c["budget"]["max_time_s"].get<double>();
+    req.budget.cancel = q.cancel;
+    req.speed_ratio_k = sc["k"].get<double>();
+    req.motion.profile = sc["profile"].get<std::string>() == "s-curve" ? energy::MotionProfile::SCurve : energy::MotionProfile::Trapezoid;
+    req.weights = sc["weights"].get<std::string>() == "sum" ? energy::WeightNormalisation::Sum : energy::WeightNormalisation::ReferencePower;
+    const PlanOutcome o = plan_picking(p.scene, req);
+    if (q.cancel && q.cancel->load()) return std::nullopt;
+    std::string order;
+    for (const auto& v : o.plan.visits) order += (order.empty() ? "" : " ") + p.scene.fruits[o.cycles.cycles[v.cycle].fruit].id;
+    json row{{"status", "ok"},
+             {"objective", o.objective},
+             {"objective_value", o.objective_value},
+             {"weighted_joint_cost", o.totals.weighted_joint_cost_deg},
+             {"weighted_joint_cost_rad", o.totals.weighted_joint_cost_rad},
+             {"distance_m", o.totals.distance_m},
+             {"motion_time_s", o.totals.motion_time_s},
+             {"dwell_s", o.totals.dwell_s},
+             {"task_time_s", o.totals.task_time_s},
+             {"fruits_planned", o.plan.visits.size()},
+             {"unreachable", o.cycles.unreachable.size()},
+             {"proven_optimal", o.proven_optimal},
+             {"runtime_s", o.runtime_s},
+             {"evaluations", o.evaluations},
+             {"termination", o.termination},
+             {"order", order}};
+    if (std::isfinite(o.lower_bound)) row["lower_bound"] = o.lower_bound;
+    if (!o.message.empty()) row["message"] = o.message;
+    return row;
+  }
+};
+
 }  // namespace
 
 const TaskRegistry& tasks() {
@@ -668,6 +831,7 @@ const TaskRegistry& tasks() {
     r.add<CalibrateTask>();
     r.add<HandEyeTask>();
     r.add<WorkspaceTask>();
+    r.add<PlanTask>();
     return r;
   }();
   return registry;

@@ -128,7 +128,7 @@ TEST_F(CliPlan, BadInputIsAClearError) {
       {{"--drop-off", "2,2,2"}, 3, {"drop-off", "(2, 2, 2) m", "out of reach"}},
       {{"--drop-off", "1,2"}, 2, {"'--drop-off'", "3 comma-separated numbers"}},
       {{"--set", "max_n=3"}, 2, {"max_n", "multi-weight has no options"}},
-      {{"--solver", "exact", "--set", "max_m=3"}, 2, {"unknown option of the exact plan", "did you mean 'max_n'"}},
+      {{"--solver", "exact", "--set", "max_m=3"}, 2, {"unknown option", "did you mean 'max_n'"}},
       {{"--profile", "jerky"}, 2, {"'--profile'", "trapezoid, s-curve"}},
   };
   for (const auto& c : cases) {

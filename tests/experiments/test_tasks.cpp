@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -35,7 +36,7 @@ json without_runtime(std::vector<json> rows) {
 TEST(Tasks, RegistryListsTheShippedTasksAndRefusesUnknownNames) {
   std::vector<std::string> names;
   for (const auto& t : tasks().list()) names.push_back(t.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace", "plan"}));
   try {
     parse_descriptor("name: t\ntask: calibrat\nentries: [{method: rigid-svd}]\n", "t.yaml");
     ADD_FAILURE() << "accepted";
@@ -51,7 +52,8 @@ TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
       {"sequence", "problem: {generate: {fruits: 7}}\n"},
       {"calibrate", "problem: {synthetic: {pairs: 12}}\n"},
       {"handeye", "problem: {synthetic: {pairs: 10}}\n"},
-      {"workspace", "problem: {robot: aubo_i5}\n"}};
+      {"workspace", "problem: {robot: aubo_i5}\n"},
+      {"plan", "problem: {generate: {fruits: 5}}\n"}};
   for (const auto& info : tasks().list()) {
     const auto task = tasks().create(info.name);
     for (const auto& m : task->methods()) {
@@ -274,6 +276,42 @@ TEST(Tasks, FilePathsExpandEnvironmentVariables) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().line, 3);
     EXPECT_THAT(e.what(), HasSubstr("PICKOPT_TEST_UNSET is not set"));
+  }
+}
+
+// Issue 10: Ma's greedy vs its order with exact branches vs the exact plan vs a solver, on the same generated scenes.
+TEST(Tasks, PlanMethodsCompareOnTheSameScenes) {
+  const std::string d = "name: t\ntask: plan\nproblem: {generate: {fruits: 6, radius_m: 0.45, height_m: 0.35}, objective: joint-weighted}\n"
+                        "sweep: {grid: {problem.generate.seed: [1, 2]}}\nentries:\n  - {method: multi-weight}\n  - {method: multi-weight+dp}\n"
+                        "  - {method: exact}\n  - {method: sa, runs: 2}\n";
+  const auto rows = run_text(d);
+  ASSERT_EQ(rows.size(), 10u);
+  using Key = std::pair<std::string, std::uint64_t>;
+  std::map<Key, std::vector<double>> by;  // (entry, scene seed) -> objective values
+  for (const auto& r : rows) {
+    ASSERT_EQ(r["status"], "ok") << r.dump();
+    // fruits near the base axis have no horizontal approach: they are counted, not planned
+    EXPECT_EQ(r["unreachable"].get<int>() + r["fruits_planned"].get<int>(), 6) << r.dump();
+    EXPECT_GE(r["fruits_planned"].get<int>(), 3) << r.dump();
+    by[Key(r["entry"].get<std::string>(), r["problem.generate.seed"].get<std::uint64_t>())].push_back(r["objective_value"].get<double>());
+    if (r["entry"] == "exact") {
+      EXPECT_TRUE(r["proven_optimal"].get<bool>());
+    }
+  }
+  for (std::uint64_t seed : {1, 2}) {
+    const double exact = by[Key("exact", seed)].front();
+    const double greedy = by[Key("multi-weight", seed)].front(), greedy_dp = by[Key("multi-weight+dp", seed)].front();
+    EXPECT_LE(greedy_dp, greedy + 1e-12);
+    for (const char* e : {"multi-weight", "multi-weight+dp", "sa"})
+      for (double v : by[Key(e, seed)]) EXPECT_GE(v, exact - 1e-9) << e;
+  }
+  EXPECT_EQ(without_runtime(rows), without_runtime(run_text(d, 2)));  // rows do not depend on threads
+  try {
+    parse_descriptor("name: t\ntask: plan\nproblem: {generate: {fruits: 3}}\nentries:\n  - {method: multi-wieght}\n", "t.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 5);
+    EXPECT_THAT(e.what(), HasSubstr("did you mean 'multi-weight'"));
   }
 }
 

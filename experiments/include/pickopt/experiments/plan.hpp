@@ -18,14 +18,20 @@
 #include "pickopt/core/picking.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/motion_time.hpp"
+#include "pickopt/experiments/task.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 #include "pickopt/solvers/solver.hpp"
 
 namespace pickopt::experiments {
 
+/// The exact plan's options (max_n, max_memory_gib), declared once.
+const OptionTable<solvers::ExactPlanOptions>& exact_plan_options_table();
+/// Every plan method with its summary and options (for the `plan` task and `pickopt validate --keys`).
+std::vector<MethodInfo> plan_method_infos();
+
 /// The objective names, in order.
 const std::vector<std::string>& plan_objectives();
-/// The method names: the plan's own, then every registered sequencing solver.
+/// The method names: the plan's own, then every registered sequencing solver that accepts asymmetric costs.
 std::vector<std::string> plan_methods();
 
 struct PlanRequest {
