@@ -100,7 +100,8 @@ void check_pick_scene(const PickScene& scene, const InputError::Where& where) {
   if (!std::isfinite(scene.pre_pick_offset_m) || scene.pre_pick_offset_m < 0)
     throw InputError(at("pre_pick_offset_m"), format_number(scene.pre_pick_offset_m), "out of range", "a distance >= 0 m");
   if (!std::isfinite(scene.dwell_s) || scene.dwell_s < 0) throw InputError(at("dwell_s"), format_number(scene.dwell_s), "out of range", ">= 0 s");
-  if (scene.drop_offs.empty()) throw InputError(at("drop_off_m"), "", "no drop-off point", "drop_off_m: [x, y, z] or drop_offs");
+  if (scene.drop_offs.empty() && !scene.grades.empty())
+    throw InputError(at("grades"), "", "grades need their drop-off points", "drop_offs with one point per grade");
   for (const auto& d : scene.drop_offs)
     if (!d.position_m.allFinite()) throw InputError(at("drop_off_m"), d.name, "not a finite position", "[x, y, z] in metres");
   for (const auto& g : scene.grades) {
@@ -180,7 +181,11 @@ PickScene parse_pick_scene(const std::string& yaml_text, const std::string& sour
   };
   if (root["drop_off_m"] && root["drop_offs"])
     throw InputError(c.at(root["drop_offs"], "drop_offs"), "", "give drop_off_m or drop_offs, not both", "one fixed point or a list");
-  if (const auto d = root["drop_off_m"]) s.drop_offs.push_back({"drop-off", xyz(d, "drop_off_m")});
+  bool continuous = false;  // drop_off_m: none -- the fruit leaves through the end-effector (Zhang's end-picker)
+  if (const auto d = root["drop_off_m"]) {
+    if (d.IsScalar() && d.Scalar() == "none") continuous = true;
+    else s.drop_offs.push_back({"drop-off", xyz(d, "drop_off_m")});
+  }
   if (const auto list = root["drop_offs"]) {
     if (!list.IsSequence() || list.size() == 0) throw InputError(c.at(list, "drop_offs"), "", "expected a list", "[{name: N, xyz_m: [x, y, z]}, ...]");
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -190,8 +195,9 @@ PickScene parse_pick_scene(const std::string& yaml_text, const std::string& sour
       s.drop_offs.push_back({list[i]["name"] ? c.text(list[i]["name"], path + ".name") : std::to_string(i), xyz(list[i]["xyz_m"], path + ".xyz_m")});
     }
   }
-  if (s.drop_offs.empty())
-    throw InputError(c.at(root, "drop_off_m"), "", "missing key", "drop_off_m: [x, y, z] (one fixed point) or drop_offs with grades");
+  if (s.drop_offs.empty() && !continuous)
+    throw InputError(c.at(root, "drop_off_m"), "", "missing key",
+                     "drop_off_m: [x, y, z] (one fixed point), none (continuous picking), or drop_offs with grades");
   if (const auto g = root["grades"]) {
     if (!g.IsSequence() || g.size() == 0) throw InputError(c.at(g, "grades"), "", "expected a list", "[{name, min_mass_g, drop_off}, ...]");
     for (std::size_t i = 0; i < g.size(); ++i) {

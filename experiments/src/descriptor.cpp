@@ -234,8 +234,12 @@ InputErrors::InputErrors(std::vector<InputError> errors)
 
 void ErrorCollector::throw_if_any() const {
   if (errors_.empty()) return;
-  if (errors_.size() == 1) throw errors_.front();
-  throw InputErrors(errors_);
+  std::vector<InputError> distinct;  // one line per problem: the same error met in several scenarios is said once
+  std::set<std::string> seen;
+  for (const auto& e : errors_)
+    if (seen.insert(e.what()).second) distinct.push_back(e);
+  if (distinct.size() == 1) throw distinct.front();
+  throw InputErrors(distinct);
 }
 
 const Task& ExperimentDescriptor::task_impl() const {

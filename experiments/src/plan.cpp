@@ -37,7 +37,12 @@ struct Segmenter {
   solvers::SegmentCost cost(const std::string& objective) const {
     if (objective == "joint-weighted") return solvers::weighted_joint_cost(weights);
     if (objective == "time") return [this](const JointVector& a, const JointVector& b, solvers::Segment k) { return time(a, b, k); };
-    return [this](const JointVector& a, const JointVector& b, solvers::Segment) { return distance(a, b); };
+    // every branch of a waypoint puts the tool at the same point: the branches tie on distance, and the tie is broken
+    // by the weighted joint travel (1e-9 m per weighted rad, below any distance that matters), as a controller
+    // choosing the nearest IK solution would
+    return [this](const JointVector& a, const JointVector& b, solvers::Segment) {
+      return distance(a, b) + 1e-9 * weighted_joint_distance(a, b, weights);
+    };
   }
 };
 

@@ -131,6 +131,9 @@ TEST_F(PickingScene, AFileGivesTheSceneWithFruitRelativeToIt) {
                                             "  - {name: b, xyz_m: [0.2, -0.4, 0.3]}\ngrades:\n  - {name: big, min_mass_g: 120, drop_off: a}\n"
                                             "  - {name: small, min_mass_g: 0, drop_off: b}\n"));
   ASSERT_EQ(g.grades.size(), 2u);
+  const PickScene c = read_pick_scene(write("robot: aubo_i5\nfruits: fruits.csv\ndrop_off_m: none\n"));  // continuous picking
+  EXPECT_TRUE(c.drop_offs.empty());
+  EXPECT_TRUE(build_pick_cycles(c).drop_offs.empty());
   EXPECT_EQ(drop_off_of(g, g.fruits[1], {}), 1u);
 }
 

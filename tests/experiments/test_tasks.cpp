@@ -315,5 +315,13 @@ TEST(Tasks, PlanMethodsCompareOnTheSameScenes) {
   }
 }
 
+TEST(Tasks, EveryShippedDescriptorParsesAndPlans) {
+  for (const auto& name : shipped_descriptors()) {
+    SCOPED_TRACE(name);
+    const auto d = load_descriptor("embedded:" + name);
+    EXPECT_FALSE(make_plan(d).runs.empty());
+  }
+}
+
 }  // namespace
 }  // namespace pickopt::experiments

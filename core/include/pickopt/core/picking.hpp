@@ -42,7 +42,7 @@ struct PickScene {
   std::vector<Fruit> fruits;
   Approach approach = Approach::Horizontal;
   double pre_pick_offset_m = 0.02;  ///< Ma 3.1: 1-3 cm indoors, 20-25 cm in the orchard
-  std::vector<DropOff> drop_offs;   ///< at least one
+  std::vector<DropOff> drop_offs;   ///< empty: continuous picking (the fruit leaves through the end-effector)
   std::vector<Grade> grades;        ///< empty: every fruit goes to drop_offs[0]
   JointVector initial;              ///< start configuration (Ma: all zeros), size robot.dof()
   double dwell_s = 0;               ///< end-effector time per fruit beyond the motion (Zhang Table 5: ~10 s end-picker)
@@ -91,7 +91,7 @@ struct PickCycles {
 PickCycles build_pick_cycles(const PickScene& scene, const IkOptions& ik_options = {});
 
 /// Read a scene file (YAML): robot (shipped name or file), fruits (CSV, relative to the scene file), approach
-/// (horizontal | vertical-up), pre_pick_offset_m, drop_off_m: [x, y, z] or drop_offs + grades, initial_deg,
+/// (horizontal | vertical-up), pre_pick_offset_m, drop_off_m: [x, y, z] or none or drop_offs + grades, initial_deg,
 /// dwell_s. Every problem an InputError at file:line: key.
 PickScene read_pick_scene(const std::string& path);
 PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".");

@@ -5,7 +5,8 @@
 // Objectives (the segment cost the method minimises):
 //   joint-weighted  Ma et al. 2023 4.2: sum_i w_i |delta theta_i|, w = rated power / reference power (Table 3)
 //   time            synchronised joint motion time (energy/motion_time.hpp), the pick segment at V1 / k (Ma eq. 3)
-//   distance        straight-line travel of the tool point between waypoints (m)
+//   distance        straight-line travel of the tool point between waypoints (m); the IK branches of a waypoint tie on
+//                   it, and the tie is broken by the weighted joint travel (1e-9 m per weighted rad)
 // Methods: multi-weight (Ma's greedy, 4.2), multi-weight+dp (its order with the exact branches), exact (order and
 // branches by dynamic programming: proven optimal for the objective), or any sequencing solver (sa, ls, bnb, ...)
 // on the plan's pairwise relaxation, re-scored with the exact branches (a proof survives only when the true cost
