@@ -99,11 +99,11 @@ void add_plot_command(CLI::App& app, Output& out) {
   plot->allow_extras();
   plot->callback([plot] {
     if (!plot->get_subcommands().empty()) return;
-    const std::vector<std::string> kinds{"trend", "convergence", "route", "residuals"};
+    const std::vector<std::string> kinds{"trend", "convergence", "route", "residuals", "joints"};
     const auto left = plot->remaining();
     throw InputError(option_where(""), left.empty() ? "" : left.front(),
                      left.empty() ? "which figure? (pickopt plot KIND ...)" : "unknown figure kind of 'pickopt plot'",
-                     "trend, convergence, route, residuals" + (left.empty() ? std::string() : suggest(left.front(), kinds)));
+                     "trend, convergence, route, residuals, joints" + (left.empty() ? std::string() : suggest(left.front(), kinds)));
   });
 
   {
@@ -159,6 +159,14 @@ void add_plot_command(CLI::App& app, Output& out) {
       req.labels = a.labels;
       draw(ex::route_plot(rows, req, rows_source(dir)), "route", a, out);
     });
+  }
+  {
+    auto* sub = plot->add_subcommand("joints", "every joint's angle at each waypoint of a picking plan (Ma et al. 2023 Figs. 11-13)");
+    static std::string file;
+    static FigureArgs a;
+    sub->add_option("file", file, "output of pickopt plan --format json")->required();
+    add_figure_options(sub, a);
+    sub->callback([&out] { draw(ex::joints_plot(ex::read_plan_json(file), a.labels), "joints", a, out); });
   }
   {
     auto* sub = plot->add_subcommand("residuals", "residual norm of every point pair (mm) of one or more calibrations");

@@ -794,6 +794,76 @@ Plot route_plot(const std::vector<json>& rows, const RouteRequest& req, const st
 
 // ---- calibration residuals --------------------------------------------------------------------------------------
 
+PlanAngles read_plan_json(const std::string& path) {
+  const std::string text = read_text_file(path, "picking plan", "the output of pickopt plan --format json");
+  check_nesting_depth(text, path);
+  const json j = json::parse(text, nullptr, false);
+  const std::string allowed = "the output of pickopt plan --format json";
+  if (j.is_discarded() || !j.is_object()) throw InputError({path, 0, ""}, "", "not a JSON object", allowed);
+  if (!j.contains("fruits") || !j["fruits"].is_array() || j["fruits"].empty())
+    throw InputError({path, 0, "fruits"}, "", "missing or empty", allowed);
+  PlanAngles p;
+  p.source = path;
+  p.solver = j.value("solver", std::string());
+  p.objective = j.value("objective", std::string());
+  std::size_t dof = 0;
+  for (std::size_t i = 0; i < j["fruits"].size(); ++i) {
+    const json& f = j["fruits"][i];
+    const std::string key = fmt::format("fruits[{}].waypoints_deg", i);
+    if (!f.is_object() || !f.contains("waypoints_deg") || !f["waypoints_deg"].is_object()) throw InputError({path, 0, key}, "", "missing", allowed);
+    p.fruit_ids.push_back(f.contains("id") && f["id"].is_string() ? f["id"].get<std::string>() : std::to_string(i + 1));
+    std::vector<std::vector<double>> wps;
+    for (const char* w : {"pre_pick", "pick", "drop_off"}) {
+      const json& a = f["waypoints_deg"].contains(w) ? f["waypoints_deg"][w] : json::array();
+      if (!a.is_array()) throw InputError({path, 0, key + "." + w}, "", "not an array", allowed);
+      if (a.empty()) continue;  // continuous picking: no drop-off
+      std::vector<double> q;
+      for (const auto& x : a) {
+        if (!x.is_number() || !std::isfinite(x.get<double>())) throw InputError({path, 0, key + "." + w}, printable(x.dump(), 40), "not a finite angle", allowed);
+        q.push_back(x.get<double>());
+      }
+      if (dof == 0) dof = q.size();
+      if (q.size() != dof || dof > 12)
+        throw InputError({path, 0, key + "." + w}, std::to_string(q.size()) + " angles", "every waypoint needs the same joints", std::to_string(dof) + " angles");
+      wps.push_back(q);
+    }
+    if (wps.empty()) throw InputError({path, 0, key}, "", "no waypoint angles", allowed);
+    p.waypoints_deg.push_back(wps);
+  }
+  return p;
+}
+
+Plot joints_plot(const PlanAngles& plan, const PlotLabels& labels) {
+  const std::size_t dof = plan.waypoints_deg.front().front().size();
+  Plot plot;
+  plot.data = comment("pickopt plot joints: one block per joint: waypoint angle_deg (pre-pick, pick[, drop-off] per fruit)");
+  std::vector<std::pair<std::size_t, std::string>> fruit_ticks;  // first waypoint index of each fruit
+  for (std::size_t j = 0; j < dof; ++j) {
+    plot.data += (j ? "\n\n" : "") + comment(fmt::format("joint {}", j + 1));
+    std::size_t k = 0;
+    for (std::size_t f = 0; f < plan.waypoints_deg.size(); ++f) {
+      if (j == 0) fruit_ticks.push_back({k + 1, plan.fruit_ids[f]});
+      for (const auto& q : plan.waypoints_deg[f]) plot.data += fmt::format("{} {}\n", ++k, num(q[j]));
+    }
+  }
+  const std::size_t points = plan.waypoints_deg.size() * plan.waypoints_deg.front().size();
+  std::string c = kBaseStyle;
+  c += axis_commands(labels, fmt::format("joint angles of {} plan ({} fruits)", plan.solver.empty() ? "the" : plan.solver, plan.waypoints_deg.size()),
+                     "picking order (fruit id at its pre-pick point)", "joint angle (deg)");
+  std::string tics;
+  const std::size_t step = fruit_ticks.size() > 12 ? (fruit_ticks.size() + 11) / 12 : 1;
+  for (std::size_t i = 0; i < fruit_ticks.size(); i += step)
+    tics += (tics.empty() ? "" : ", ") + quote(fruit_ticks[i].second) + " " + std::to_string(fruit_ticks[i].first);
+  c += fmt::format("set xrange [0.5:{}]\nset xtics ({}) out nomirror\nset yrange [-180:180]\nset ytics -180,90,180\n", num(points + 0.5), tics);
+  c += "set key outside right top vertical Left reverse samplen 1.5 spacing 1.0\n";
+  std::vector<std::string> plots;
+  for (std::size_t j = 0; j < dof; ++j)
+    plots.push_back(fmt::format("$data index {} using 1:2 with linespoints lw 1.0 pt 7 ps 0.4 lc rgb '{}' title 'J{}'", j, colour(j), j + 1));
+  c += "plot " + join(plots, ", \\\n     ") + "\n";
+  plot.commands = c;
+  return plot;
+}
+
 CalibrationRecord read_calibration_json(const std::string& path) {
   const std::string text = read_text_file(path, "calibration result", "the output of pickopt calibrate --format json");
   check_nesting_depth(text, path);

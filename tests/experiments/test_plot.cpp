@@ -597,4 +597,23 @@ TEST_F(PlotTest, CliResidualsOfARealCalibration) {
 }
 
 }  // namespace
+TEST_F(PlotTest, JointsOfAPlanOneBlockPerJointInPickingOrder) {
+  const std::string plan = write("plan.json", R"({"solver": "multi-weight", "objective": "joint-weighted", "fruits": [
+      {"id": "7", "waypoints_deg": {"pre_pick": [10, 20], "pick": [11, 21], "drop_off": [-5, 0]}},
+      {"id": "2", "waypoints_deg": {"pre_pick": [30, 40], "pick": [31, 41], "drop_off": [-5, 0]}}]})");
+  const ex::PlanAngles p = ex::read_plan_json(plan);
+  EXPECT_EQ(p.fruit_ids, (std::vector<std::string>{"7", "2"}));
+  const ex::Plot plot = ex::joints_plot(p, {});
+  const auto blocks = data_blocks(plot.data);
+  ASSERT_EQ(blocks.size(), 2u);  // two joints
+  ASSERT_EQ(blocks[1].size(), 6u);  // 2 fruits x 3 waypoints
+  EXPECT_EQ(blocks[1][3][0], 4);
+  EXPECT_EQ(blocks[1][3][1], 40);  // joint 2 at fruit 2's pre-pick
+  EXPECT_THAT(plot.commands, HasSubstr("'7' 1, '2' 4"));
+  EXPECT_THAT(plot.commands, HasSubstr("joint angle (deg)"));
+  EXPECT_THROW(ex::read_plan_json(write("bad.json", R"({"fruits": []})")), InputError);
+  EXPECT_THROW(ex::read_plan_json(write("bad2.json", R"({"fruits": [{"id": "1", "waypoints_deg": {"pick": [1, "x"]}}]})")), InputError);
+  EXPECT_THROW(ex::read_plan_json(write("bad3.json", R"({"fruits": [{"id": "1", "waypoints_deg": {"pre_pick": [1, 2], "pick": [1]}}]})")), InputError);
+}
+
 }  // namespace pickopt

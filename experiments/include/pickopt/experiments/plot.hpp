@@ -137,6 +137,20 @@ struct CalibrationRecord {
 /// loo_errors_m, rms_m) for a file that is not one.
 CalibrationRecord read_calibration_json(const std::string& path);
 
+/// A joint-space plan as `pickopt plan --format json` writes it: for every fruit in picking order its waypoints'
+/// joint angles in degrees.
+struct PlanAngles {
+  std::string source, solver, objective;
+  std::vector<std::string> fruit_ids;
+  std::vector<std::vector<std::vector<double>>> waypoints_deg;  ///< per fruit: pre-pick, pick[, drop-off] angles
+};
+/// Read a plan JSON; InputError naming the file and key for anything else (nesting bounded, as every JSON reader).
+PlanAngles read_plan_json(const std::string& path);
+/// Ma et al. 2023 Figs. 11-13: every joint's angle (deg) at each waypoint of the plan in order (pre-pick, pick,
+/// drop-off per fruit), one line per joint, the fruits marked on the x axis, one paper column wide. Data: one block per joint,
+/// columns waypoint index, angle_deg.
+Plot joints_plot(const PlanAngles& plan, const PlotLabels& labels);
+
 struct ResidualsRequest {
   bool leave_one_out = true;  ///< also the leave-one-out errors (each pair predicted by a fit without it)
   PlotLabels labels;
