@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt_test.hpp"
@@ -112,8 +111,14 @@ TEST_F(CliPlan, BadInputIsAClearError) {
   std::ifstream in(std::string(PICKOPT_SOURCE_DIR) + "/core/robots/rocr6.yaml");
   const std::string robot((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_FALSE(robot.empty());
-  const auto zero_velocity = write("v0.yaml", std::regex_replace(robot, std::regex("max_velocity_rad_s: 3.1416"), "max_velocity_rad_s: 0", std::regex_constants::format_first_only));
-  const auto negative_power = write("p.yaml", std::regex_replace(robot, std::regex("rated_power_w: 200"), "rated_power_w: -200", std::regex_constants::format_first_only));
+  auto replace_first = [](std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  };
+  const auto zero_velocity = write("v0.yaml", replace_first(robot, "max_velocity_rad_s: 3.1416", "max_velocity_rad_s: 0"));
+  const auto negative_power = write("p.yaml", replace_first(robot, "rated_power_w: 200", "rated_power_w: -200"));
   const auto no_positions = write("nopos.csv", "id,mass_g\n1,120\n");
   struct Case {
     std::vector<std::string> args;
