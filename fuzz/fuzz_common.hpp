@@ -7,7 +7,7 @@
 //    its dynamic type and what() are printed, then abort();
 //  * crashes and sanitizer reports (ASan, UBSan with halt_on_error=1, LeakSanitizer), stack overflow;
 //  * hangs (-timeout) and memory beyond -rss_limit_mb / -malloc_limit_mb;
-//  * an InputError message with a raw control byte or longer than kMaxMessageBytes (errors.hpp promises that
+//  * an InputError message line with a raw control byte or longer than kMaxMessageBytes (errors.hpp promises that
 //    every echoed value goes through printable() and is cut);
 //  * a documented property of the result that does not hold (require()).
 //
@@ -17,6 +17,7 @@
 // strict, which is what CI runs.
 #include <cxxabi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -82,13 +83,21 @@ inline std::string current_exception_type() {
   return status == 0 && name ? std::string(name.get()) : std::string(t->name());
 }
 
+/// Every line of a message: at most kMaxMessageBytes and no raw control byte. A descriptor's several problems
+/// (InputErrors) are one problem per line, so '\n' separates lines and is the one control byte allowed.
 inline void check_message(const std::exception& e) {
-  const std::string_view m = e.what();
-  if (m.size() > kMaxMessageBytes)
-    finding("InputError message of " + std::to_string(m.size()) + " bytes (echoed input not cut)", m.substr(0, 400));
-  for (const char c : m) {
-    const auto b = static_cast<unsigned char>(c);
-    if (b < 0x20 || b == 0x7F) finding("raw control byte in an InputError message (echoed input not escaped)", m);
+  const std::string_view all = e.what();
+  std::size_t start = 0;
+  while (start <= all.size()) {
+    const std::size_t end = std::min(all.find('\n', start), all.size());
+    const std::string_view m = all.substr(start, end - start);
+    if (m.size() > kMaxMessageBytes)
+      finding("InputError message line of " + std::to_string(m.size()) + " bytes (echoed input not cut)", m.substr(0, 400));
+    for (const char c : m) {
+      const auto b = static_cast<unsigned char>(c);
+      if (b < 0x20 || b == 0x7F) finding("raw control byte in an InputError message (echoed input not escaped)", all);
+    }
+    start = end + 1;
   }
 }
 
