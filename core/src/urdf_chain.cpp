@@ -32,6 +32,46 @@ class CapturedLog : public console_bridge::OutputHandler {
   std::string messages;
 };
 
+/// urdfdom 3.0.1 passes some messages built from the file's text (attribute values, names) to console_bridge as
+/// the printf *format* (e.g. CONSOLE_BRIDGE_logError(stm.str().c_str()) in its joint parser), so a '%' in the
+/// file made printf read arguments that do not exist (fuzzer finding F7, a SEGV in printf_positional). The file
+/// is therefore parsed with every '%' replaced by a private-use character that does not occur in it; names and
+/// messages read back from urdfdom get their '%' restored, names asked for are translated the same way.
+class PercentGuard {
+ public:
+  PercentGuard(const std::string& text, const std::string& path) {
+    if (text.find('%') == std::string::npos) return;
+    for (char32_t c = 0xE000; c <= 0xF8FF; ++c) {  // Unicode private-use area, 3 bytes of UTF-8 each
+      const std::string m = {static_cast<char>(0xE0 | (c >> 12)), static_cast<char>(0x80 | ((c >> 6) & 0x3F)),
+                             static_cast<char>(0x80 | (c & 0x3F))};
+      if (text.find(m) == std::string::npos) {
+        marker_ = m;
+        return;
+      }
+    }
+    throw InputError({path, 0, "robot"}, "", "the file contains '%' and every Unicode private-use character (U+E000..U+F8FF)",
+                     "a URDF that leaves one private-use character free (pickopt needs it to read a '%' safely)");
+  }
+  std::string protect(const std::string& s) const { return marker_.empty() ? s : replace(s, "%", marker_); }
+  std::string restore(const std::string& s) const { return marker_.empty() ? s : replace(s, marker_, "%"); }
+
+ private:
+  static std::string replace(const std::string& s, const std::string& from, const std::string& to) {
+    std::string out;
+    out.reserve(s.size());
+    for (std::size_t i = 0; i < s.size();) {
+      if (s.compare(i, from.size(), from) == 0) {
+        out += to;
+        i += from.size();
+      } else {
+        out += s[i++];
+      }
+    }
+    return out;
+  }
+  std::string marker_;  // empty: the text has no '%'
+};
+
 urdf::ModelInterfaceSharedPtr parse_urdf_text(const std::string& xml, std::string& errors) {
   static std::mutex mutex;  // console_bridge's output handler is process-global
   const std::lock_guard<std::mutex> lock(mutex);
@@ -91,28 +131,29 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
     throw InputError({path, line, "robot"}, text.substr(bad, 4), "not valid UTF-8 text (byte " + std::to_string(bad) + ")",
                      "a URDF (XML) file in UTF-8");
   }
+  const PercentGuard guard(text, path);
   std::string parse_errors;
-  const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(text, parse_errors);
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_text(guard.protect(text), parse_errors);
   if (!model)
-    throw InputError({path, 0, "robot"}, "", "URDF parse error: " + (parse_errors.empty() ? "urdfdom rejected the file" : parse_errors),
+    throw InputError({path, 0, "robot"}, "", "URDF parse error: " + (parse_errors.empty() ? "urdfdom rejected the file" : guard.restore(parse_errors)),
                      "a well-formed URDF document with one <robot> root");
 
-  const urdf::LinkConstSharedPtr base = model->getLink(base_link);
-  if (!base) throw InputError({path, 0, "base_link"}, base_link, "no such link in the URDF", some_link_names(*model));
-  const urdf::LinkConstSharedPtr tip = model->getLink(tip_link);
-  if (!tip) throw InputError({path, 0, "tip_link"}, tip_link, "no such link in the URDF", some_link_names(*model));
+  const urdf::LinkConstSharedPtr base = model->getLink(guard.protect(base_link));
+  if (!base) throw InputError({path, 0, "base_link"}, base_link, "no such link in the URDF", guard.restore(some_link_names(*model)));
+  const urdf::LinkConstSharedPtr tip = model->getLink(guard.protect(tip_link));
+  if (!tip) throw InputError({path, 0, "tip_link"}, tip_link, "no such link in the URDF", guard.restore(some_link_names(*model)));
 
   // Walk from the tip up to the base, collecting the joints (tip first).
   std::vector<urdf::JointConstSharedPtr> joints;
-  const std::string root_name = model->getRoot() ? model->getRoot()->name : std::string("none");
-  for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
+  const std::string root_name = model->getRoot() ? guard.restore(model->getRoot()->name) : std::string("none");
+  for (urdf::LinkConstSharedPtr link = tip; link != base;) {
     const urdf::JointConstSharedPtr j = link->parent_joint;
     const urdf::LinkConstSharedPtr parent = j ? model->getLink(j->parent_link_name) : nullptr;
     if (!j || !parent)
       throw InputError({path, 0, "tip_link"}, tip_link, "link '" + tip_link + "' is not a descendant of '" + base_link + "'",
                        "a tip link below the base link in the URDF tree (root: '" + root_name + "')");
     if (joints.size() > model->links_.size())  // a parent chain longer than the link count goes round a loop
-      throw InputError({path, 0, "tip_link"}, tip_link, "the chain above '" + tip_link + "' is a kinematic loop (joint '" + j->name + "' repeats)",
+      throw InputError({path, 0, "tip_link"}, tip_link, "the chain above '" + tip_link + "' is a kinematic loop (joint '" + guard.restore(j->name) + "' repeats)",
                        "a URDF tree (every link has one parent, no cycles)");
     joints.push_back(j);
     link = parent;
@@ -120,26 +161,27 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
   std::reverse(joints.begin(), joints.end());
 
   RobotModel robot;
-  robot.name = model->getName();
+  robot.name = guard.restore(model->getName());
   robot.source = path;
   robot.description = "URDF chain " + base_link + " -> " + tip_link + " of " + path;
   robot.analytic_ik = false;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed transforms since the last movable joint
   for (const auto& j : joints) {
+    const std::string joint_name = guard.restore(j->name);
     const Eigen::Isometry3d origin = to_isometry(j->parent_to_joint_origin_transform);
     if (j->type == urdf::Joint::FIXED) {
       pending = pending * origin;
       continue;
     }
     if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS)
-      throw InputError({path, 0, j->name}, joint_type_name(j->type), "unsupported joint type in the chain",
+      throw InputError({path, 0, joint_name}, joint_type_name(j->type), "unsupported joint type in the chain",
                        "revolute, continuous or fixed joints");
     if (j->mimic)
-      throw InputError({path, 0, j->name}, "mimic " + j->mimic->joint_name, "mimic joints are not supported in a chain",
+      throw InputError({path, 0, joint_name}, "mimic " + guard.restore(j->mimic->joint_name), "mimic joints are not supported in a chain",
                        "independent revolute or continuous joints");
     const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
     if (!(axis.norm() > 1e-12))
-      throw InputError({path, 0, j->name + ".axis"}, "0 0 0", "zero joint axis", "a non-zero axis vector");
+      throw InputError({path, 0, joint_name + ".axis"}, "0 0 0", "zero joint axis", "a non-zero axis vector");
     if (robot.chain.size() == static_cast<std::size_t>(kMaxJoints))
       throw InputError({path, 0, "tip_link"}, tip_link, "the chain " + base_link + " -> " + tip_link + " has too many movable joints",
                        "at most " + std::to_string(kMaxJoints) + " revolute or continuous joints");
@@ -150,15 +192,15 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
     pending = Eigen::Isometry3d::Identity();
 
     JointSpec spec;
-    spec.name = j->name;
+    spec.name = joint_name;
     if (j->type == urdf::Joint::CONTINUOUS) {
       spec.lower_rad = -kContinuousLimitRad;
       spec.upper_rad = kContinuousLimitRad;
     } else {
       if (!j->limits)
-        throw InputError({path, 0, j->name + ".limit"}, "", "revolute joint without <limit>", "<limit lower= upper= velocity=>");
+        throw InputError({path, 0, joint_name + ".limit"}, "", "revolute joint without <limit>", "<limit lower= upper= velocity=>");
       if (!(j->limits->lower < j->limits->upper))
-        throw InputError({path, 0, j->name + ".limit"}, std::to_string(j->limits->lower) + ", " + std::to_string(j->limits->upper),
+        throw InputError({path, 0, joint_name + ".limit"}, std::to_string(j->limits->lower) + ", " + std::to_string(j->limits->upper),
                          "lower limit must be below the upper limit", "lower < upper");
       spec.lower_rad = j->limits->lower;
       spec.upper_rad = j->limits->upper;

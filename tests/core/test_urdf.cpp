@@ -246,5 +246,38 @@ TEST(UrdfChain, PrismaticJointIsAnInputErrorNamingTheJoint) {
   EXPECT_EQ(load_urdf_chain(file.path(), "b", "c").dof(), 1u);
 }
 
+TEST(UrdfChain, PercentSignsInTheFileAreTextNotPrintfFormats) {
+  // urdfdom passes some messages built from the file to printf as the format (fuzzer finding F7): a bad sphere
+  // radius or box size containing '%' crashed the reader. urdfdom drops such a visual and loads the chain.
+  const TempUrdf visual(R"(<robot name="r"><link name="a"/>
+    <link name="b"><visual><geometry><sphere radius="%s%s%s%s%s%s%s%s%n"/></geometry></visual>
+      <visual><geometry><box size="1 2 %s%s%s%s%s%s%n"/></geometry></visual></link>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  EXPECT_EQ(load_urdf_chain(visual.path(), "a", "b").dof(), 1u);
+
+  // A rejected file: urdfdom's message quotes the bad value with its '%' signs.
+  const TempUrdf bad(R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+      <limit lower="1%s%n" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  const auto e = input_error([&] { load_urdf_chain(bad.path(), "a", "b"); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->where().key, "robot");
+  EXPECT_THAT(e->what(), HasSubstr("lower value (1%s%n)"));
+
+  // Names with '%' load unchanged and are looked up as written.
+  const TempUrdf named(R"(<robot name="arm 100%"><link name="base%d"/><link name="tip%s"/>
+    <joint name="j%n" type="revolute"><parent link="base%d"/><child link="tip%s"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  const RobotModel m = load_urdf_chain(named.path(), "base%d", "tip%s");
+  EXPECT_EQ(m.name, "arm 100%");
+  ASSERT_EQ(m.joints.size(), 1u);
+  EXPECT_EQ(m.joints[0].name, "j%n");
+  const auto unknown = input_error([&] { load_urdf_chain(named.path(), "base%x", "tip%s"); });
+  ASSERT_TRUE(unknown.has_value());
+  EXPECT_EQ(unknown->value(), "base%x");
+  EXPECT_THAT(unknown->allowed(), HasSubstr("base%d"));
+}
+
 }  // namespace
 }  // namespace pickopt
