@@ -12,6 +12,8 @@
 #   PICKOPT_FUZZ_TARGETS="tsplib urdf"  run only these readers (default: every fuzz/fuzz_*.cpp)
 #   PICKOPT_FUZZ_JOBS=2                 build parallelism (default 2)
 #   PICKOPT_FUZZ_KEEP=1                 keep the temporary directory (grown corpora, logs) even when all pass
+#   PICKOPT_FUZZ_SEED=1                 libFuzzer's random seed (default 1, so a CI run is repeatable up to the
+#                                       machine's speed; 0 lets libFuzzer pick one per run, for campaigns)
 #   PICKOPT_FUZZ_SKIP_KNOWN=1           let the targets step over the known findings listed in fuzz/README.md
 #                                       (TEMPORARY; off by default, so CI fails until they are fixed)
 set -uo pipefail
@@ -20,6 +22,11 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-5}
 build=${2:-$root/build-fuzz}
 jobs=${PICKOPT_FUZZ_JOBS:-2}
+seed=${PICKOPT_FUZZ_SEED:-1}
+if ! [[ $seed =~ ^[0-9]+$ ]]; then
+  echo "run-fuzzers: PICKOPT_FUZZ_SEED must be a whole number >= 0 (got '$seed')" >&2
+  exit 2
+fi
 if ! [[ $seconds =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
   echo "run-fuzzers: SECONDS_PER_TARGET must be a whole number >= 1 (got '$seconds')" >&2
   exit 2
@@ -72,7 +79,7 @@ for t in "${targets[@]}"; do
   log=$work/$t.log
   mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
   [ -d "$seeds" ] && cp -R "$seeds"/. "$work/corpus/$t/"
-  args=("$work/corpus/$t" -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -rss_limit_mb=2048 -timeout=10
+  args=("$work/corpus/$t" -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -rss_limit_mb=2048 -timeout=10 -seed="$seed"
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/")
   [ -f "$dict" ] && args+=(-dict="$dict")
   t0=$(date +%s)
@@ -95,7 +102,13 @@ for t in "${targets[@]}"; do
     echo "  exit code $rc; log: $log"
     grep -E '==pickopt-fuzz==|ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer)|SUMMARY:|runtime error:|Test unit written' "$log" |
       head -n 8 | sed 's/^/  | /'
-    [ -n "$artifacts" ] && echo "  reproducer(s):" && sed 's/^/    /' <<<"$artifacts"
+    if [ -n "$artifacts" ]; then
+      echo "  reproducer(s) (the directory is lost with a CI machine, so the first 1 KiB of each is printed):"
+      while IFS= read -r a; do
+        echo "    $a ($(stat -c %s "$a") bytes)"
+        head -c 1024 "$a" | od -An -c | sed 's/^/      /'
+      done <<<"$artifacts"
+    fi
   fi
 done
 
