@@ -9,6 +9,7 @@
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/tsplib.hpp"
 #include "pickopt/experiments/cli.hpp"
+#include "pickopt/experiments/cost_models.hpp"
 #include "pickopt/experiments/problem_source.hpp"
 #include "pickopt/experiments/solve_runs.hpp"
 
@@ -27,7 +28,8 @@ void add_solve_command(CLI::App& app, Output& out) {
   run.solver = "sa";
   sub->add_option("--instance", spec.instance, "TSPLIB .tsp file (costs use TSPLIB rounding)");
   sub->add_option("--fruits", spec.fruits, "fruit CSV: id,x,y,z[,mass_g] in metres, with a header");
-  sub->add_option("--metric", spec.metric, "fruit distances: 2d (Zhang ignores z) or 3d")->capture_default_str();
+  sub->add_option("--objective", spec.objective,
+                  "with --fruits: distance-2d (default; Zhang ignores z) or distance-3d; joint-space objectives: pickopt plan");
   sub->add_option("--solver", run.solver, "solver name (see `pickopt solvers`)")->capture_default_str();
   sub->add_option("--set", sets, "solver option key=value (repeatable)");
   add_seed_option(sub, "--seed", run.seed, "master seed; run r draws from its stream r (Rng::for_run(seed, r))");
@@ -103,6 +105,26 @@ void add_solvers_command(CLI::App& app, Output& out) {
       for (const auto& o : s.options)
         out.line(fmt::format("    {:<18} {:<8} default {:<10} allowed {:<16} {}", o.name, o.type, o.default_value, o.allowed, o.doc));
     }
+  });
+}
+
+void add_objectives_command(CLI::App& app, Output& out) {
+  auto* sub = app.add_subcommand("objectives", "list the cost models (objectives) of solve, plan and descriptors");
+  static Format format = Format::Table;
+  add_format_option(sub, format);
+  sub->callback([&out] {
+    const auto& models = experiments::cost_models();
+    if (format == Format::Json) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& m : models)
+        a.push_back({{"name", m.name}, {"summary", m.summary}, {"unit", m.unit}, {"fruit_space", static_cast<bool>(m.fruits)},
+                     {"joint_space", static_cast<bool>(m.joints)}});
+      out.json({{"objectives", a}});
+      return;
+    }
+    for (const auto& m : models)
+      out.line(fmt::format("{:<15} {} — {}  [{}]", m.name, m.unit, m.summary,
+                           m.fruits && m.joints ? "solve and plan" : m.fruits ? "solve only" : "plan only (joint space)"));
   });
 }
 

@@ -7,7 +7,7 @@ name: zhang2024-default
 description: random traversal vs SA (Zhang defaults) vs NN + local search vs proven optimum, 20 fruits
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 reference: proven optimum

@@ -32,5 +32,5 @@ entries:
   - label: ACO-PSO (order by tool travel)
     method: aco-pso
     runs: 3
-    sweep: {list: [{problem.objective: distance}]}
+    sweep: {list: [{problem.objective: distance-3d}]}
   - {label: multiple weighting, method: multi-weight}

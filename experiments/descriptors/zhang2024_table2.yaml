@@ -39,7 +39,7 @@ name: zhang2024-table2
 description: Zhang Table 2 / Fig. 16, SA initial temperature Ts (M 100, alpha 0.9, Tf 0.02), 20 fruits, T < Tf vs stagnation stop K = 9
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 sweep:

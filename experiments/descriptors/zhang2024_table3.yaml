@@ -27,7 +27,7 @@ name: zhang2024-table3
 description: Zhang Table 3 / Fig. 17, SA moves per temperature M (Ts 3000, alpha 0.9, Tf 0.02), 20 fruits, T < Tf vs stagnation stop K = 9
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 sweep:

@@ -26,7 +26,7 @@ name: zhang2024-table4
 description: Zhang Table 4 / Fig. 18, SA cooling coefficient alpha (Ts 3000, M 150, Tf 0.02), 20 fruits, T < Tf vs stagnation stop K = 9
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 sweep:

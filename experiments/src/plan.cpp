@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/experiments/cost_models.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -33,16 +34,6 @@ struct Segmenter {
   }
   double distance(const JointVector& a, const JointVector& b) const {
     return (fk(scene.robot, a).translation() - fk(scene.robot, b).translation()).norm();
-  }
-  solvers::SegmentCost cost(const std::string& objective) const {
-    if (objective == "joint-weighted") return solvers::weighted_joint_cost(weights);
-    if (objective == "time") return [this](const JointVector& a, const JointVector& b, solvers::Segment k) { return time(a, b, k); };
-    // every branch of a waypoint puts the tool at the same point: the branches tie on distance, and the tie is broken
-    // by the weighted joint travel (1e-9 m per weighted rad, below any distance that matters), as a controller
-    // choosing the nearest IK solution would
-    return [this](const JointVector& a, const JointVector& b, solvers::Segment) {
-      return distance(a, b) + 1e-9 * weighted_joint_distance(a, b, weights);
-    };
   }
 };
 
@@ -96,7 +87,7 @@ std::vector<MethodInfo> plan_method_infos() {
 }
 
 const std::vector<std::string>& plan_objectives() {
-  static const std::vector<std::string> o{"joint-weighted", "time", "distance"};
+  static const std::vector<std::string> o = cost_model_names(false, true);
   return o;
 }
 
@@ -107,10 +98,7 @@ std::vector<std::string> plan_methods() {
 }
 
 void check_plan_request(const PickScene& scene, const PlanRequest& q) {
-  const auto& objectives = plan_objectives();
-  if (std::find(objectives.begin(), objectives.end(), q.objective) == objectives.end())
-    throw InputError(q.objective_where, q.objective, "unknown objective" + did_you_mean(q.objective, objectives),
-                     fmt::format("{}", fmt::join(objectives, ", ")));
+  joint_cost_model(q.objective, q.objective_where);
   const auto methods = plan_methods();
   if (std::find(methods.begin(), methods.end(), q.method) == methods.end())
     throw InputError(q.method_where, q.method, "unknown plan method" + did_you_mean(q.method, methods), fmt::format("{}", fmt::join(methods, ", ")));
@@ -139,7 +127,9 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   }
   const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
                       energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
-  auto problem = std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, seg.cost(q.objective));
+  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick};
+  auto problem =
+      std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, joint_cost_model(q.objective, q.objective_where).joints(context));
   if (q.method == "multi-weight") {
     out.plan = solvers::multi_weight(*problem);
     out.termination = "completed";
@@ -239,7 +229,7 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
                         {"weight", weighted ? r.weight * kDeg : r.weight},
                         {"combinations", r.combinations}});
     j["rounds"] = rounds;
-    j["rounds_unit"] = weighted ? "weight x degrees (Ma Tables 4-6)" : o.objective == "time" ? "s" : "m";
+    j["rounds_unit"] = weighted ? "weight x degrees (Ma Tables 4-6)" : joint_cost_model(o.objective, {}).unit;
   }
   return j;
 }

@@ -71,16 +71,12 @@ std::string short_name(const std::string& column) {
 
 bool is_ok(const json& row) { return row.value("status", "") == "ok"; }
 
-// The unit of the rows' cost: the row's cost_unit when it has one; metres for generated or CSV fruit sets under
-// a 2-D / 3-D distance; none (a TSPLIB instance, another objective) otherwise.
+// The unit of the rows' cost: the row's cost_unit when it has one (the sequence task writes its objective's unit);
+// none (a TSPLIB instance) otherwise.
 std::string cost_unit(const std::vector<json>& rows) {
   for (const auto& r : rows) {
     if (r.contains("cost_unit") && r["cost_unit"].is_string()) return r["cost_unit"].get<std::string>();
     if (r.contains("problem.instance") && !cell_text(r["problem.instance"]).empty()) return "";
-    if (r.contains("problem.metric")) {
-      const std::string m = cell_text(r["problem.metric"]);
-      return m == "2d" || m == "3d" ? "m" : "";
-    }
   }
   return "";
 }

@@ -9,6 +9,7 @@
 #include "pickopt/core/fruits.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/core/tsplib.hpp"
+#include "pickopt/experiments/cost_models.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -25,8 +26,10 @@ void check_problem_spec(const ProblemSpec& spec) {
   if (sources != 1)
     throw InputError(spec.where.source, std::to_string(sources) + " given", "exactly one problem source is needed",
                      "a TSPLIB instance, a fruit CSV or a generated fruit set");
-  if (spec.instance.empty() && spec.metric != "2d" && spec.metric != "3d")
-    throw InputError(spec.where.metric, spec.metric, "unknown metric", "2d, 3d");
+  if (!spec.instance.empty() && !spec.objective.empty())
+    throw InputError(spec.where.objective, spec.objective, "a TSPLIB instance brings its own cost (its EDGE_WEIGHT_TYPE)",
+                     "no objective with a TSPLIB instance; distance-2d, distance-3d with fruits");
+  if (spec.instance.empty()) fruit_cost_model(objective_of(spec), spec.where.objective);
   if (spec.generate_n > 0) check_problem_size(spec.generate_n, spec.where.source);
 }
 
@@ -40,6 +43,11 @@ std::vector<Fruit> generate_fruits(const ProblemSpec& spec) {
     return generate_fruits_trellis(n, spec.rows, spec.width_m, spec.distance_m, spec.height_m, spec.row_spacing_m, spec.jitter_m,
                                    spec.scene_seed);
   throw InputError(spec.where.source, spec.shape, "unknown generator shape", "disc, rectangle, clusters, trellis");
+}
+
+std::string objective_of(const ProblemSpec& spec) {
+  if (!spec.instance.empty()) return "";
+  return spec.objective.empty() ? "distance-2d" : spec.objective;
 }
 
 SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string>* warnings, std::vector<Eigen::Vector3d>* positions) {
@@ -67,14 +75,13 @@ SequencingProblem build_problem(const ProblemSpec& spec, std::vector<std::string
       fruits = generate_fruits(spec);
       name = spec.shape + std::to_string(spec.generate_n) + "-seed" + std::to_string(spec.scene_seed);
     }
-    const int dims = spec.metric == "3d" ? 3 : 2;
     std::vector<Eigen::Vector3d> pts;
     for (const auto& f : fruits) {
       if (positions) positions->push_back(f.position_m);
       pts.push_back(f.position_m);
       labels.push_back(f.id);
     }
-    model = std::make_shared<EuclideanCost>(std::move(pts), dims);
+    model = fruit_cost_model(objective_of(spec), spec.where.objective).fruits(std::move(pts));
   }
   const int start = spec.start.empty() ? -1 : find_label(labels, spec.start, spec.where.start);
   EndRule end = EndRule::Closed;

@@ -16,6 +16,7 @@
 #include "pickopt/core/workspace.hpp"
 #include "pickopt/core/picking.hpp"
 #include "pickopt/core/text_io.hpp"
+#include "pickopt/experiments/cost_models.hpp"
 #include "pickopt/experiments/plan.hpp"
 #include "pickopt/experiments/problem_source.hpp"
 #include "pickopt/experiments/solve_runs.hpp"
@@ -159,6 +160,7 @@ struct SequencePrepared final : Prepared {
   SequencingProblem problem;
   std::vector<Eigen::Vector3d> positions;
   std::optional<KnownOptimum> optimum;  ///< problem.optimum, else the tables beside a TSPLIB instance
+  std::string cost_unit;                ///< the objective's unit (empty for a TSPLIB instance)
 };
 
 class SequenceTask final : public Task {
@@ -185,7 +187,9 @@ class SequenceTask final : public Task {
         with_generator_params({
             param("instance", Type::File, "", "TSPLIB .tsp file"),
             param("fruits", Type::File, "", "fruit CSV (id,x,y,z[,mass_g], metres)"),
-            only(choice("metric", "2d", {"2d", "3d"}, "travel metric: 2d (x, y: Zhang ignores z) or 3d"), {"fruits", "generate"}),
+            only(choice("objective", "distance-2d", cost_model_names(true, false),
+                        "what the solvers minimise between fruits: distance-2d (x, y: Zhang ignores z), distance-3d"),
+                 {"fruits", "generate"}),
             param("start", Type::Text, "", "id of the node that must come first (empty: any)"),
             param("end", Type::Text, "closed", "closed | free | a node id"),
             real("optimum", "", 0, true,
@@ -201,11 +205,11 @@ class SequenceTask final : public Task {
     if (s.source == "instance") spec.instance = s.text("instance");
     if (s.source == "fruits") spec.fruits = s.text("fruits");
     if (s.source == "generate") fill_generator(s, spec);
-    if (s.has("metric")) spec.metric = s.text("metric");
+    if (s.has("objective")) spec.objective = s.text("objective");
     if (s.has("start")) spec.start = s.text("start");
     spec.end = s.text("end");
     spec.where.source = s.where_of(s.source == "generate" ? "generate.fruits" : s.source);
-    spec.where.metric = s.where_of("metric");
+    spec.where.objective = s.where_of("objective");
     spec.where.start = s.where_of("start");
     spec.where.end = s.where_of("end");
     return spec;
@@ -215,6 +219,7 @@ class SequenceTask final : public Task {
     auto p = std::make_shared<SequencePrepared>();
     const ProblemSpec spec = spec_of(s);
     p->problem = build_problem(spec, warnings, &p->positions);
+    if (const std::string o = objective_of(spec); !o.empty()) p->cost_unit = fruit_cost_model(o, spec.where.objective).unit;
     if (s.has("optimum")) p->optimum = KnownOptimum{s.real("optimum"), "problem.optimum"};
     else p->optimum = lookup_optimum(spec, p->problem.name);
     return p;
@@ -247,6 +252,7 @@ class SequenceTask final : public Task {
     }
     row["status"] = "ok";
     row["cost"] = res.cost;
+    if (!sp.cost_unit.empty()) row["cost_unit"] = sp.cost_unit;
     row["runtime_s"] = res.runtime_s;
     row["evaluations"] = res.evaluations;
     row["termination"] = solvers::to_string(res.termination);
@@ -728,7 +734,8 @@ class PlanTask final : public Task {
                 only(param("drop_off_m", Type::Text, "0,-0.385,0.3", "drop-off x,y,z in m (tool down), or none: continuous picking (Zhang's end-picker)"), own),
                 only(real("dwell_s", "0", 0, false, "end-effector time per fruit beyond the motion (Zhang Table 5: ~10 s)", 1e6), own),
                 only(param("initial_deg", Type::Text, "", "initial joint angles in degrees, comma-separated (empty: all zeros, Ma 4.2.1)"), own),
-                choice("objective", "joint-weighted", plan_objectives(), "what the method minimises: Ma's weighted joint travel, motion time, tool travel"),
+                choice("objective", "joint-weighted", plan_objectives(),
+                       "what the method minimises: Ma's weighted joint travel, motion time, tool travel (distance-2d, distance-3d)"),
                 real("k", "10", 1, false, "Ma eq. 3: the pick segment at the joint speed limits / k", 1e6),
                 choice("profile", "trapezoid", {"trapezoid", "s-curve"}, "joint velocity profile for the motion time"),
                 choice("weights", "reference-power", {"reference-power", "sum"}, "joint weights: P / 1000 W (Ma Table 3) or P / sum P"),

@@ -10,7 +10,7 @@ name: zhang2024-sa-final-ci
 description: CI size (3 runs) of SA at Zhang's final parameters (Ts 3000, M 150, alpha 0.99, Tf 0.02) vs random traversal, 20 fruits, with traces and routes
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 outputs: {trace: true, route: true}

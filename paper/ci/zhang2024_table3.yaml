@@ -4,7 +4,7 @@ name: zhang2024-table3-ci
 description: CI size of Zhang Table 3 / Fig. 17 (M in 25, 150, 300; 3 runs), T < Tf vs stagnation stop K = 9
 problem:
   generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}
-  metric: 2d
+  objective: distance-2d
   end: closed
 seed: 1
 sweep:

@@ -109,7 +109,7 @@ class PlotTest : public test::TempDirTest {
   static json sa_row(const std::string& id, const std::string& entry, double ts, double cost, int stagnation = 0) {
     return {{"run_id", id}, {"status", "ok"}, {"experiment", "trend-test"}, {"entry", entry}, {"solver", "sa"},
             {"options.Ts", ts}, {"options.M", 10}, {"options.alpha", 0.9}, {"options.stagnation", stagnation},
-            {"problem.metric", "2d"}, {"problem.end", "closed"}, {"cost", cost}, {"runtime_s", 0.001}, {"evaluations", 500}};
+            {"problem.objective", "distance-2d"}, {"cost_unit", "m"}, {"problem.end", "closed"}, {"cost", cost}, {"runtime_s", 0.001}, {"evaluations", 500}};
   }
 
   // Two entries x Ts in {10, 100, 1000} x 3 runs, written out of order, a failed run, and a random run without Ts.
@@ -130,7 +130,7 @@ class PlotTest : public test::TempDirTest {
     failed.erase("cost");
     rows.push_back(failed);
     rows.push_back({{"run_id", "r0000000000000001"}, {"status", "ok"}, {"experiment", "trend-test"}, {"entry", "random"},
-                    {"solver", "random"}, {"problem.metric", "2d"}, {"cost", 14.0}, {"runtime_s", 0.0}, {"evaluations", 1}});
+                    {"solver", "random"}, {"problem.objective", "distance-2d"}, {"cost_unit", "m"}, {"cost", 14.0}, {"runtime_s", 0.0}, {"evaluations", 1}});
     return run_dir("trend", rows);
   }
 
@@ -380,7 +380,7 @@ TEST_F(PlotTest, ConvergenceStepsAreEvaluationsOverMHeldToTheLastEvaluation) {
   json a2 = sa_row("a200000000000000", "SA", 1000, 5.2);  // the best run of SA
   a2["trace"] = json::array({json::array({1, 0.0, 8.0}), json::array({40, 0.001, 6.0}), json::array({300, 0.003, 5.2})});
   a2["runtime_s"] = 0.004;
-  json r1 = {{"run_id", "r100000000000000"}, {"status", "ok"}, {"entry", "random"}, {"solver", "random"}, {"problem.metric", "2d"},
+  json r1 = {{"run_id", "r100000000000000"}, {"status", "ok"}, {"entry", "random"}, {"solver", "random"}, {"problem.objective", "distance-2d"}, {"cost_unit", "m"},
              {"cost", 12.0}, {"evaluations", 1}, {"runtime_s", 0.0}, {"trace", json::array({json::array({1, 0.0, 12.0})})}};
   const auto rows = ex::read_rows(run_dir("conv", {a1, a2, r1}));
   ex::ConvergenceRequest req;

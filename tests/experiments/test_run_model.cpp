@@ -119,7 +119,7 @@ TEST(RunModel, EveryBadSweepIsAClearErrorAtItsLine) {
       {kHead + e + "      list: [{M: 10}, {M: 10}]\n", 7, "", "repeats a run"},
       {kHead + e + "      grid: {problem.generate.sed: [1]}\n", 7, "entries[0].sweep.grid.problem.generate.sed", "did you mean 'problem.generate.seed'"},
       {kHead + e + "      grid: {problem.generate.fruits: [0]}\n", 7, "entries[0].sweep.grid.problem.generate.fruits[0]", "out of range"},
-      {kHead + e + "      grid: {problem.metric: [2d, 4d]}\n", 7, "entries[0].sweep.grid.problem.metric[1]", "unknown metric"},
+      {kHead + e + "      grid: {problem.objective: [distance-2d, distance-4d]}\n", 7, "entries[0].sweep.grid.problem.objective[1]", "unknown objective"},
       {kHead + e + "      grid: {problem.end: [99]}\n", 7, "entries[0].sweep.grid.problem.end[0]", "no node with this id"},
       {kHead + e + "      grid: {problem.instance: [a.tsp]}\n", 7, "entries[0].sweep.grid.problem.instance[0]", "not a TSPLIB instance"},
       {kHead + e + "      repetitions: 0\n", 7, "entries[0].sweep.repetitions", "out of range"},

@@ -144,7 +144,7 @@ TEST(Tasks, GeneratorsPlaceFruitWhereTheirParametersSay) {
     EXPECT_LE(std::abs(p.y()), 0.6);
   }
   // through a descriptor: the shape's own parameters, and a parameter of another shape refused at its line
-  const auto rows = run_text("name: t\nproblem: {generate: {fruits: 9, shape: trellis, rows: 3}, metric: 3d}\noutputs: {route: true}\n"
+  const auto rows = run_text("name: t\nproblem: {generate: {fruits: 9, shape: trellis, rows: 3}, objective: distance-3d}\noutputs: {route: true}\n"
                              "entries:\n  - {solver: nearest}\n");
   ASSERT_EQ(rows[0]["route_xyz"].size(), 9u);
   EXPECT_EQ(rows[0]["instance"], "trellis9-seed2024");

@@ -1,7 +1,7 @@
 name: orchard-row
 problem:
   fruits: /data/orchard/row3.csv
-  metric: 3d
+  objective: distance-3d
   start: apple-1
   end: apple-9
 entries:

@@ -17,7 +17,7 @@ namespace pickopt::experiments {
 /// a descriptor's file:line: key when it fills them.
 struct ProblemWhere {
   InputError::Where source{"command line", 0, "--instance/--fruits"};
-  InputError::Where metric{"command line", 0, "--metric"};
+  InputError::Where objective{"command line", 0, "--objective"};
   InputError::Where start{"command line", 0, "--start"};
   InputError::Where end{"command line", 0, "--end"};
 };
@@ -38,15 +38,19 @@ struct ProblemSpec {
   double distance_m = 0.6;      ///< trellis: the wall's distance along x
   double jitter_m = 0.02;
   std::uint64_t scene_seed = 2024;
-  std::string metric = "2d";    ///< fruits: "2d" (Zhang ignores z) or "3d"
+  std::string objective;        ///< fruits: a fruit-space cost model (cost_models.hpp); empty = distance-2d (Zhang)
   std::string start;            ///< node id (TSPLIB 1-based id or fruit id); empty = any
   std::string end = "closed";   ///< closed | free | node id
   ProblemWhere where;
 };
 
-/// The checks that need no file: exactly one source, a known metric, a generated size that fits in memory.
+/// The checks that need no file: exactly one source, a known fruit-space objective (none for a TSPLIB instance, which
+/// brings its own cost), a generated size that fits in memory.
 /// InputError at the spec's `where`.
 void check_problem_spec(const ProblemSpec& spec);
+
+/// The objective a fruit problem of the spec is built with ("" for a TSPLIB instance).
+std::string objective_of(const ProblemSpec& spec);
 
 /// Build the problem; errors name the spec's locations (options or descriptor lines) or the file.
 /// Plausibility warnings of the readers (e.g. fruit coordinates that look like millimetres) are appended to

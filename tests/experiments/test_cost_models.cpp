@@ -1,0 +1,151 @@
+// Issue 10, the cost-model registry (experiments/cost_models.hpp): every model's numbers against a hand
+// computation in each space it works in, the errors of a name used in the wrong space or misspelt, and the same
+// names through `pickopt solve`, `pickopt plan` and `pickopt objectives`.
+#include <gmock/gmock.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+
+#include "pickopt/core/ik.hpp"
+#include "pickopt/core/robot_io.hpp"
+#include "pickopt/energy/joint_weights.hpp"
+#include "pickopt/experiments/cost_models.hpp"
+#include "pickopt_test.hpp"
+
+namespace pickopt::experiments {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+std::optional<InputError> input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
+TEST(CostModels, EveryModelHasANameUnitAndAtLeastOneSpace) {
+  std::set<std::string> names;
+  for (const auto& m : cost_models()) {
+    EXPECT_TRUE(names.insert(m.name).second) << m.name << " registered twice";
+    EXPECT_FALSE(m.summary.empty()) << m.name;
+    EXPECT_FALSE(m.unit.empty()) << m.name;
+    EXPECT_TRUE(m.fruits || m.joints) << m.name;
+  }
+  EXPECT_EQ(cost_model_names(true, false), (std::vector<std::string>{"distance-2d", "distance-3d"}));
+  EXPECT_EQ(cost_model_names(false, true), (std::vector<std::string>{"distance-2d", "distance-3d", "joint-weighted", "time"}));
+}
+
+TEST(CostModels, FruitDistancesAreHandComputed) {
+  const std::vector<Eigen::Vector3d> p{{0, 0, 0}, {3, 4, 12}, {0, 0, 1}};
+  const auto d2 = fruit_cost_model("distance-2d", {}).fruits(p);
+  const auto d3 = fruit_cost_model("distance-3d", {}).fruits(p);
+  EXPECT_NEAR(d2->cost(0, 1), 5.0, 1e-12);   // z ignored (Zhang)
+  EXPECT_NEAR(d3->cost(0, 1), 13.0, 1e-12);  // 3-4-12 -> 13
+  EXPECT_NEAR(d2->cost(0, 2), 0.0, 1e-12);
+  EXPECT_NEAR(d3->cost(2, 0), 1.0, 1e-12);
+}
+
+TEST(CostModels, JointSegmentCostsAreHandComputed) {
+  const RobotModel robot = load_robot("aubo_i5");
+  JointCostContext c;
+  c.robot = &robot;
+  c.weights = energy::rated_power_weights(robot);
+  c.pick = energy::pick_segment_options(c.approach, 10);
+  JointVector a(6), b(6);
+  a << 0.1, -0.2, 0.3, 0.0, 0.5, -0.1;
+  b << 0.4, -0.1, 0.9, 0.2, 0.1, 0.3;
+  const Eigen::Vector3d pa = fk(robot, a).translation(), pb = fk(robot, b).translation();
+  const double tie = 1e-9 * weighted_joint_distance(a, b, c.weights);
+  using solvers::Segment;
+  EXPECT_NEAR(joint_cost_model("distance-3d", {}).joints(c)(a, b, Segment::Approach), (pa - pb).norm() + tie, 1e-15);
+  EXPECT_NEAR(joint_cost_model("distance-2d", {}).joints(c)(a, b, Segment::Approach), (pa - pb).head<2>().norm() + tie, 1e-15);
+  double weighted = 0;
+  for (int i = 0; i < 6; ++i) weighted += c.weights[i] * std::abs(a[i] - b[i]);
+  EXPECT_NEAR(joint_cost_model("joint-weighted", {}).joints(c)(a, b, Segment::DropOff), weighted, 1e-12);
+  const auto time = joint_cost_model("time", {}).joints(c);
+  EXPECT_NEAR(time(a, b, Segment::Approach), energy::segment_time(robot, a, b, c.approach).time_s, 1e-12);
+  EXPECT_NEAR(time(a, b, Segment::Pick), energy::segment_time(robot, a, b, c.pick).time_s, 1e-12);
+  EXPECT_GT(time(a, b, Segment::Pick), time(a, b, Segment::Approach));  // V2 = V1 / k
+}
+
+TEST(CostModels, NamesInTheWrongSpaceOrMisspeltAreInputErrors) {
+  const InputError::Where at{"d.yaml", 7, "problem.objective"};
+  const auto joint = input_error([&] { fruit_cost_model("joint-weighted", at); });
+  ASSERT_TRUE(joint.has_value());
+  EXPECT_EQ(joint->where().line, 7);
+  EXPECT_EQ(joint->value(), "joint-weighted");
+  EXPECT_THAT(joint->what(), HasSubstr("needs a robot"));
+  EXPECT_THAT(joint->allowed(), HasSubstr("pickopt plan"));
+  const auto typo = input_error([&] { joint_cost_model("distnce-3d", at); });
+  ASSERT_TRUE(typo.has_value());
+  EXPECT_THAT(typo->what(), HasSubstr("did you mean 'distance-3d'"));
+  EXPECT_THAT(typo->allowed(), HasSubstr("joint-weighted"));
+  const auto old = input_error([&] { fruit_cost_model("2d", at); });
+  ASSERT_TRUE(old.has_value());
+  EXPECT_THAT(old->what(), HasSubstr("unknown objective"));
+}
+
+class CostModelsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("pickopt_cost_models_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    fruits_ = (dir_ / "f.csv").string();
+    std::ofstream(fruits_) << "id,x,y,z\na,0.45,0.10,0.35\nb,0.45,0.10,0.55\nc,0.40,-0.15,0.30\n";
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+  std::string fruits_;
+};
+
+TEST_F(CostModelsCli, SolveUsesTheNamedFruitObjective) {
+  auto cost = [&](const std::string& objective) {
+    const auto r = test::run_pickopt({"solve", "--fruits", fruits_, "--solver", "held-karp", "--objective", objective, "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out)["best_cost"].get<double>() : -1.0;
+  };
+  // a and b are 0.2 m apart in z only; c is off to the side: closed tour a-b-c
+  const Eigen::Vector3d a(0.45, 0.10, 0.35), b(0.45, 0.10, 0.55), c(0.40, -0.15, 0.30);
+  EXPECT_NEAR(cost("distance-3d"), (a - b).norm() + (b - c).norm() + (c - a).norm(), 1e-9);
+  EXPECT_NEAR(cost("distance-2d"), 2 * (a - c).head<2>().norm(), 1e-9);
+  const auto bad = test::run_pickopt({"solve", "--fruits", fruits_, "--objective", "time"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("'--objective'"));
+  EXPECT_THAT(bad.err, HasSubstr("pickopt plan"));
+  const auto tsp = test::run_pickopt({"solve", "--instance", "x.tsp", "--objective", "distance-3d"});
+  EXPECT_EQ(tsp.exit_code, 2);
+  EXPECT_THAT(tsp.err, HasSubstr("brings its own cost"));
+}
+
+TEST_F(CostModelsCli, PlanUnderATravelObjectiveCostsTheToolTravel) {
+  const auto r = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits_, "--solver", "exact", "--objective", "distance-3d",
+                                    "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["objective"], "distance-3d");
+  EXPECT_TRUE(j["proven_optimal"].get<bool>());
+  // the objective is the tool travel the totals report, plus the 1e-9 tie-break per weighted radian
+  EXPECT_NEAR(j["objective_value"].get<double>(), j["totals"]["distance_m"].get<double>(), 1e-6);
+}
+
+TEST_F(CostModelsCli, ObjectivesListsEveryModelWithItsSpaces) {
+  const auto r = test::run_pickopt({"objectives", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["objectives"].size(), cost_models().size());
+  for (std::size_t i = 0; i < cost_models().size(); ++i) {
+    EXPECT_EQ(j["objectives"][i]["name"], cost_models()[i].name);
+    EXPECT_EQ(j["objectives"][i]["fruit_space"].get<bool>(), static_cast<bool>(cost_models()[i].fruits));
+  }
+}
+
+}  // namespace
+}  // namespace pickopt::experiments
