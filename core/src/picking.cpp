@@ -117,6 +117,24 @@ void check_pick_scene(const PickScene& scene, const InputError::Where& where) {
   if (!scene.initial.allFinite()) throw InputError(at("initial_deg"), "", "not finite", "finite angles");
 }
 
+std::optional<Eigen::Vector3d> parse_drop_off_text(const std::string& text, const InputError::Where& where) {
+  if (trim(text) == "none") return std::nullopt;
+  const auto cells = split_trimmed(text, ',');
+  if (cells.size() != 3) throw InputError(where, text, "expected x,y,z", "three comma-separated numbers in metres, or none (continuous picking)");
+  Eigen::Vector3d d;
+  for (int i = 0; i < 3; ++i) d[i] = parse_real(cells[static_cast<std::size_t>(i)], where, -1e3, 1e3);
+  return d;
+}
+
+JointVector parse_joint_degrees_text(const std::string& text, std::size_t dof, const InputError::Where& where) {
+  const auto cells = split_trimmed(text, ',');
+  if (cells.size() != dof)
+    throw InputError(where, text, fmt::format("expected {} joint angles", dof), fmt::format("{} angles in degrees, comma-separated", dof));
+  JointVector q(static_cast<Eigen::Index>(dof));
+  for (std::size_t i = 0; i < dof; ++i) q[static_cast<Eigen::Index>(i)] = parse_real(cells[i], where, -1e4, 1e4) * M_PI / 180.0;
+  return q;
+}
+
 PickCycles build_pick_cycles(const PickScene& scene, const IkOptions& ik_options) {
   check_pick_scene(scene, {scene.source, 0, ""});
   IkOptions opt = ik_options;

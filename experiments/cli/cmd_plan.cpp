@@ -22,14 +22,6 @@ struct PlanArgs {
   Format format = Format::Table;
 };
 
-std::vector<double> numbers(const std::string& text, const std::string& option, std::size_t count) {
-  std::vector<double> v;
-  for (const auto& cell : split_trimmed(text, ',')) v.push_back(parse_real(cell, option_where(option), -1e6, 1e6));
-  if (count > 0 && v.size() != count)
-    throw InputError(option_where(option), text, fmt::format("expected {} comma-separated numbers", count), fmt::format("{} numbers", count));
-  return v;
-}
-
 PickScene scene_of(PlanArgs& a) {
   PickScene s;
   if (!a.scene.empty()) {
@@ -47,10 +39,7 @@ PickScene scene_of(PlanArgs& a) {
   if (a.scene.empty() || a.drop_off_given) {
     s.drop_offs.clear();
     s.grades.clear();
-    if (a.drop_off != "none") {
-      const auto v = numbers(a.drop_off, "--drop-off", 3);
-      s.drop_offs.push_back({"drop-off", Eigen::Vector3d(v[0], v[1], v[2])});
-    }
+    if (const auto d = parse_drop_off_text(a.drop_off, option_where("--drop-off"))) s.drop_offs.push_back({"drop-off", *d});
   }
   if (!a.approach.empty()) {
     if (a.approach == "horizontal") s.approach = Approach::Horizontal;
@@ -60,10 +49,7 @@ PickScene scene_of(PlanArgs& a) {
   }
   if (!std::isnan(a.pre_pick_offset_m)) s.pre_pick_offset_m = a.pre_pick_offset_m;
   if (!std::isnan(a.dwell_s)) s.dwell_s = a.dwell_s;
-  if (!a.initial_deg.empty()) {
-    const auto v = numbers(a.initial_deg, "--initial-deg", s.robot.dof());
-    for (std::size_t i = 0; i < v.size(); ++i) s.initial[static_cast<Eigen::Index>(i)] = v[i] * M_PI / 180.0;
-  }
+  if (!a.initial_deg.empty()) s.initial = parse_joint_degrees_text(a.initial_deg, s.robot.dof(), option_where("--initial-deg"));
   return s;
 }
 
@@ -124,7 +110,7 @@ void add_plan_command(CLI::App& app, Output& out) {
   sub->add_option("--scene", a.scene, "scene YAML (robot, fruits, approach, pre_pick_offset_m, drop_off_m or drop_offs + grades, initial_deg, dwell_s)");
   sub->add_option("--robot", a.robot, "shipped robot name or robot file (without --scene)");
   sub->add_option("--fruits", a.fruits, "fruit CSV id,x,y,z[,mass_g] in metres, base frame (without --scene)");
-  add_parsed_option(sub, "--drop-off", [](const std::string& t) { numbers(t == "none" ? "0,0,0" : t, "--drop-off", 3); a.drop_off = t; a.drop_off_given = true; },
+  add_parsed_option(sub, "--drop-off", [](const std::string& t) { parse_drop_off_text(t, option_where("--drop-off")); a.drop_off = t; a.drop_off_given = true; },
                     "drop-off point x,y,z in m (tool pointing down), or none: continuous picking (Zhang's end-picker); default "
                     "0,-0.385,0.3 (Ma: 0.385 m from the base axis; the height is assumed)", "X,Y,Z|none", "0,-0.385,0.3");
   sub->add_option("--approach", a.approach, "horizontal (Ma 3.1, default) or vertical-up (Zhang Fig. 21b)");

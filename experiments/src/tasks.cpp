@@ -768,22 +768,9 @@ class PlanTask final : public Task {
     scene.approach = s.text("approach") == "vertical-up" ? Approach::VerticalUp : Approach::Horizontal;
     scene.pre_pick_offset_m = s.real("pre_pick_offset_m");
     scene.dwell_s = s.real("dwell_s");
-    const std::string drop = s.text("drop_off_m");
-    if (drop != "none") {
-      const auto cells = split_trimmed(drop, ',');
-      if (cells.size() != 3) throw InputError(s.where_of("drop_off_m"), drop, "expected x,y,z", "three numbers in metres, or none");
-      Eigen::Vector3d d;
-      for (int i = 0; i < 3; ++i) d[i] = parse_real(cells[static_cast<std::size_t>(i)], s.where_of("drop_off_m"), -1e3, 1e3);
-      scene.drop_offs.push_back({"drop-off", d});
-    }
-    scene.initial = JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
-    if (s.has("initial_deg")) {
-      const auto cells = split_trimmed(s.text("initial_deg"), ',');
-      if (cells.size() != scene.robot.dof())
-        throw InputError(s.where_of("initial_deg"), s.text("initial_deg"), fmt::format("expected {} angles", scene.robot.dof()), "degrees, comma-separated");
-      for (std::size_t i = 0; i < cells.size(); ++i)
-        scene.initial[static_cast<Eigen::Index>(i)] = parse_real(cells[i], s.where_of("initial_deg"), -1e4, 1e4) * M_PI / 180.0;
-    }
+    if (const auto d = parse_drop_off_text(s.text("drop_off_m"), s.where_of("drop_off_m"))) scene.drop_offs.push_back({"drop-off", *d});
+    scene.initial = s.has("initial_deg") ? parse_joint_degrees_text(s.text("initial_deg"), scene.robot.dof(), s.where_of("initial_deg"))
+                                         : JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
     check_pick_scene(scene, s.where_of(s.source == "generate" ? "generate.fruits" : "fruits"));
     return p;
   }

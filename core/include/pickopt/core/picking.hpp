@@ -5,6 +5,7 @@
 // offset along the approach, the drop-off point(s) (one fixed point, or one per grade from the fruit mass, Ma
 // Table 1) and the initial configuration (Ma: all zeros).
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,12 @@ PickCycles build_pick_cycles(const PickScene& scene, const IkOptions& ik_options
 /// dwell_s. Every problem an InputError at file:line: key.
 PickScene read_pick_scene(const std::string& path);
 PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".");
+
+/// The one-line forms of options and descriptors: a drop-off "x,y,z" in metres, or "none" (continuous picking:
+/// nullopt); initial joint angles "a,b,..." in degrees, exactly `dof` of them (returned in radians). InputError at
+/// `where` naming the text and what is allowed.
+std::optional<Eigen::Vector3d> parse_drop_off_text(const std::string& text, const InputError::Where& where);
+JointVector parse_joint_degrees_text(const std::string& text, std::size_t dof, const InputError::Where& where);
 
 /// Check a scene built in code (or from options): sizes, finite values, offsets >= 0, drop-off indices in range.
 /// InputError at `where` (with the offending key).
