@@ -25,6 +25,8 @@ set(pickopt_fuzz_readers
   pose_csv=pickopt::calibration
   intrinsics_yaml=pickopt::calibration
   transform_yaml=pickopt::calibration
+  pick_scene=pickopt::core
+  plan_json=pickopt::experiments
   descriptor=pickopt::experiments)
 
 add_custom_target(fuzzers)

@@ -38,8 +38,8 @@ case $build in /*) ;; *) build=$PWD/$build ;; esac
 max_len_of() {
   case $1 in
     moveit_json | urdf) echo 65536 ;;
-    camodocal_yaml | robot_yaml | descriptor) echo 16384 ;;
-    tsplib | intrinsics_yaml | transform_yaml) echo 8192 ;;
+    camodocal_yaml | robot_yaml | descriptor | plan_json) echo 16384 ;;
+    tsplib | intrinsics_yaml | transform_yaml | pick_scene) echo 8192 ;;
     *) echo 4096 ;;
   esac
 }

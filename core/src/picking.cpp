@@ -173,18 +173,19 @@ PickCycles build_pick_cycles(const PickScene& scene, const IkOptions& ik_options
 
 // ---- scene files ---------------------------------------------------------------------------------------------
 
-PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir) {
+PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir, const SceneFiles& files) {
   const YAML::Node root = load_yaml(yaml_text, source);
   const YamlReader c{source};
   c.only(root, {"robot", "fruits", "approach", "pre_pick_offset_m", "drop_off_m", "drop_offs", "grades", "initial_deg", "dwell_s"}, "");
   PickScene s;
   s.source = source;
   if (!root["robot"]) throw InputError(c.at(root, "robot"), "", "missing key", "a shipped robot name (pickopt robots) or a robot file");
-  s.robot = load_robot(c.text(root["robot"], "robot"), c.at(root["robot"], "robot"));
+  const std::string robot = c.text(root["robot"], "robot");
+  s.robot = files.robot ? files.robot(robot, c.at(root["robot"], "robot")) : load_robot(robot, c.at(root["robot"], "robot"));
   if (!root["fruits"]) throw InputError(c.at(root, "fruits"), "", "missing key", "a fruit CSV (id,x,y,z[,mass_g], metres)");
   std::filesystem::path fp(c.text(root["fruits"], "fruits"));
   if (fp.is_relative()) fp = std::filesystem::path(base_dir) / fp;
-  s.fruits = read_fruits_csv(fp.lexically_normal().string());
+  s.fruits = files.fruits ? files.fruits(fp.lexically_normal().string()) : read_fruits_csv(fp.lexically_normal().string());
   if (const auto a = root["approach"]) {
     const std::string t = c.text(a, "approach");
     if (t == "horizontal") s.approach = Approach::Horizontal;

@@ -800,8 +800,9 @@ PlanAngles read_plan_json(const std::string& path) {
     throw InputError({path, 0, "fruits"}, "", "missing or empty", allowed);
   PlanAngles p;
   p.source = path;
-  p.solver = j.value("solver", std::string());
-  p.objective = j.value("objective", std::string());
+  auto text_of = [&](const char* key) { return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string(); };
+  p.solver = text_of("solver");
+  p.objective = text_of("objective");
   std::size_t dof = 0;
   for (std::size_t i = 0; i < j["fruits"].size(); ++i) {
     const json& f = j["fruits"][i];

@@ -5,6 +5,7 @@
 // offset along the approach, the drop-off point(s) (one fixed point, or one per grade from the fruit mass, Ma
 // Table 1) and the initial configuration (Ma: all zeros).
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -95,7 +96,15 @@ PickCycles build_pick_cycles(const PickScene& scene, const IkOptions& ik_options
 /// (horizontal | vertical-up), pre_pick_offset_m, drop_off_m: [x, y, z] or none or drop_offs + grades, initial_deg,
 /// dwell_s. Every problem an InputError at file:line: key.
 PickScene read_pick_scene(const std::string& path);
-PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".");
+
+/// How a scene's named files are opened: empty functions read the file system (load_robot, read_fruits_csv of the
+/// path resolved against base_dir); the fuzz target supplies in-memory ones.
+struct SceneFiles {
+  std::function<RobotModel(const std::string& name_or_path, const InputError::Where& where)> robot;
+  std::function<std::vector<Fruit>(const std::string& path)> fruits;
+};
+PickScene parse_pick_scene(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".",
+                           const SceneFiles& files = {});
 
 /// The one-line forms of options and descriptors: a drop-off "x,y,z" in metres, or "none" (continuous picking:
 /// nullopt); initial joint angles "a,b,..." in degrees, exactly `dof` of them (returned in radians). InputError at
