@@ -389,11 +389,12 @@ void add_report_command(CLI::App& app, Output& out) {
     format = t;
   }, "output format: table, json (contract), csv, markdown, latex", "table|json|csv|markdown|latex", "table");
   add_parsed_option(sub, "--layout", [](const std::string& t) {
-    if (t != "plain" && t != "zhang" && t != "bench")
-      throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang", "bench"}), "plain, zhang, bench");
+    if (t != "plain" && t != "zhang" && t != "bench" && t != "rounds")
+      throw InputError(option_where("--layout"), t, "unknown layout" + suggest(t, {"plain", "zhang", "bench", "rounds"}), "plain, zhang, bench, rounds");
     layout = t;
   }, "zhang: Zhang et al. 2024 Tables 2-4 (min / mean / std of the cost, mean temperature steps executed); bench: the solver "
-     "benchmark (per instance and entry: best, mean, optimum, gap to the optimum and to the bound, time)", "plain|zhang|bench", "plain");
+     "benchmark (per instance and entry: best, mean, optimum, gap to the optimum and to the bound, time); rounds: Ma et al. 2023 "
+     "Tables 4-6 (per plan run with multiple weighting: round, fruit, weight, running total)", "plain|zhang|bench|rounds", "plain");
   add_parsed_option(sub, "--metrics", [](const std::string& t) { metrics_text = t; },
                     "comma-separated metric columns shown as mean ± std (default: the task's headline metrics; the sequence "
                     "task's default is the cost table)", "COLUMNS", "");
@@ -415,6 +416,11 @@ void add_report_command(CLI::App& app, Output& out) {
     }
     if (layout == "bench" && format != "json" && format != "csv") {
       const auto t = experiments::bench_table(rows);
+      out.text += format == "markdown" ? t.markdown() : format == "latex" ? t.latex() : t.str();
+      return;
+    }
+    if (layout == "rounds" && format != "json" && format != "csv") {
+      const auto t = experiments::rounds_table(rows, columns);
       out.text += format == "markdown" ? t.markdown() : format == "latex" ? t.latex() : t.str();
       return;
     }

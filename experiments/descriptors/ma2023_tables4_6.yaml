@@ -2,6 +2,7 @@
 # picking order and per-round weights for 5, 10 and 20 pears (ROCR6 arm, one fixed drop-off, start at all zeros,
 # every pose with its IK branches; weights = rated power / 1000 W, Table 3).
 #   pickopt run embedded:ma2023_tables4_6 --out DIR && pickopt report DIR --group-by entry,problem.generate.fruits
+#   pickopt report DIR --layout rounds            # Tables 4-6: per multiple-weighting run, round, fruit, weight, total
 #   pickopt plan --robot rocr6 --fruits F.csv --solver multi-weight   # one scene's per-round table (Tables 4-6's layout)
 #
 # We do not have Ma's pear coordinates (Fig. 8 shows them only as a picture) nor the RoCR6's geometry (core/robots/

@@ -293,6 +293,43 @@ TextTable bench_table(const std::vector<json>& rows) {
   return t;
 }
 
+TextTable rounds_table(const std::vector<json>& rows, const std::vector<std::string>& group_columns) {
+  std::string unit;
+  for (const auto& r : rows)
+    if (r.value("status", "") == "ok" && r.contains("rounds_unit") && r["rounds_unit"].is_string()) {
+      unit = r["rounds_unit"].get<std::string>();
+      unit = unit.substr(0, unit.find(" ("));  // "weight x degrees (Ma Tables 4-6)" -> "weight x degrees"
+      break;
+    }
+  std::vector<std::string> header = group_columns;
+  for (const char* h : {"round", "fruit"}) header.push_back(h);
+  header.push_back(unit.empty() ? "weight" : "weight (" + unit + ")");
+  header.push_back("total");
+  TextTable t(header);
+  std::size_t with_rounds = 0;
+  for (const auto& r : rows) {
+    if (r.value("status", "") != "ok" || !r.contains("rounds") || !r["rounds"].is_array()) continue;
+    ++with_rounds;
+    std::vector<std::string> key;
+    for (const auto& c : group_columns) key.push_back(r.contains(c) ? cell_text(r[c]) : "");
+    double total = 0;
+    for (const auto& k : r["rounds"]) {
+      const double w = k.contains("weight") && k["weight"].is_number() ? k["weight"].get<double>() : 0.0;
+      total += w;
+      std::vector<std::string> cells = key;
+      cells.push_back(k.contains("round") ? cell_text(k["round"]) : "");
+      cells.push_back(k.contains("fruit") ? cell_text(k["fruit"]) : "");
+      cells.push_back(fixed(w, 2));
+      cells.push_back(fixed(total, 2));
+      t.row(cells);
+    }
+  }
+  if (with_rounds == 0)
+    throw InputError({"command line", 0, "--layout"}, "rounds", "no ok row has a per-round table",
+                     "the rows of a plan task with a multi-weight method (Ma et al. 2023 Tables 4-6)");
+  return t;
+}
+
 std::string sweep_table(const RunPlan& plan, const std::vector<json>& rows) {
   const ExperimentDescriptor& d = plan.descriptor;
   if (d.task != "sequence") {  // the cost table below is the sequencing one; other tasks show their headline metrics

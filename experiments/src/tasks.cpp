@@ -812,6 +812,15 @@ class PlanTask final : public Task {
              {"order", order}};
     if (std::isfinite(o.lower_bound)) row["lower_bound"] = o.lower_bound;
     if (!o.message.empty()) row["message"] = o.message;
+    // Ma Tables 4-6: round, fruit, that round's weighted value (pickopt report --layout rounds); multi-weight+dp's
+    // rounds are the greedy's, whose branches it then changes: only the greedy's own rows carry them
+    if (!o.plan.rounds.empty() && req.method == "multi-weight") {
+      const json plan = plan_json(p.scene, o);
+      json rounds = json::array();
+      for (const auto& r : plan["rounds"]) rounds.push_back({{"round", r["round"]}, {"fruit", r["fruit"]}, {"weight", r["weight"]}});
+      row["rounds"] = rounds;
+      row["rounds_unit"] = plan["rounds_unit"];
+    }
     return row;
   }
 };

@@ -11,6 +11,7 @@
 
 #include "pickopt/core/fruits.hpp"
 #include "pickopt/experiments/descriptor.hpp"
+#include "pickopt/experiments/report.hpp"
 #include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/runner.hpp"
 #include "pickopt/experiments/task.hpp"
@@ -297,7 +298,26 @@ TEST(Tasks, PlanMethodsCompareOnTheSameScenes) {
     if (r["entry"] == "exact") {
       EXPECT_TRUE(r["proven_optimal"].get<bool>());
     }
+    // Ma Tables 4-6: the greedy's rounds are in the row, one per planned fruit, and add up to its weighted cost
+    if (r["entry"] == "multi-weight") {
+      ASSERT_TRUE(r.contains("rounds")) << r.dump();
+      ASSERT_EQ(r["rounds"].size(), r["fruits_planned"].get<std::size_t>());
+      double sum = 0;
+      for (const auto& k : r["rounds"]) sum += k["weight"].get<double>();
+      EXPECT_NEAR(sum, r["weighted_joint_cost"].get<double>(), 1e-9 * sum);
+      EXPECT_THAT(r["rounds_unit"].get<std::string>(), HasSubstr("degrees"));
+    } else {
+      EXPECT_FALSE(r.contains("rounds")) << r["entry"];
+    }
   }
+  const auto table = rounds_table(rows, {"entry", "problem.generate.seed"}).rows();
+  ASSERT_FALSE(table.empty());
+  EXPECT_EQ(table.front()[2], "1");  // round 1 of the first run with rounds
+  EXPECT_EQ(table.front()[4], table.front()[5]);  // the running total starts at the first round's weight
+  std::vector<json> exact_rows;
+  for (const auto& r : rows)
+    if (r["entry"] == "exact") exact_rows.push_back(r);
+  EXPECT_THROW(rounds_table(exact_rows, {"entry"}), InputError);  // exact: no rounds
   for (std::uint64_t seed : {1, 2}) {
     const double exact = by[Key("exact", seed)].front();
     const double greedy = by[Key("multi-weight", seed)].front(), greedy_dp = by[Key("multi-weight+dp", seed)].front();

@@ -57,6 +57,11 @@ TextTable metrics_table(const std::vector<GroupSummary>& groups, const std::vect
 /// the best gap_to_bound, mean time and evaluations per second. Gaps in percent (core/gap.hpp).
 TextTable bench_table(const std::vector<nlohmann::json>& rows);
 
+/// Ma et al. 2023 Tables 4-6's layout for plan rows with a per-round table (multi-weight methods): per run its
+/// `group_columns`, then one line per round: round, fruit, the round's weighted value and the running total.
+/// InputError at --layout when no ok row has rounds.
+TextTable rounds_table(const std::vector<nlohmann::json>& rows, const std::vector<std::string>& group_columns);
+
 /// The table `pickopt run` prints without --out (and `pickopt` with no arguments): one line per entry and sweep
 /// point, min / mean / std, mean time, SA temperature steps, gaps to the reference entry's best, proven.
 std::string sweep_table(const RunPlan& plan, const std::vector<nlohmann::json>& rows);
