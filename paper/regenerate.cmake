@@ -256,6 +256,29 @@ if(FIGURES)
                --out ${OUT}/figures/calibration_residuals.png --data-out ${OUT}/figures/calibration_residuals.dat)
 endif()
 
+# ---- joint-space plans (Ma et al. 2023 Tables 4-8, Figs. 11-13; Zhang et al. 2024 Table 6): seconds at full size ---
+run_experiment(ma2023_rounds ${PAPER_DIR}/descriptors/ma2023_rounds.yaml)
+pickopt_step("Ma Tables 4-6 rounds (LaTeX)" OUTPUT_FILE ${OUT}/tables/ma2023_rounds.tex
+             ARGS report ${OUT}/runs/ma2023_rounds --layout rounds --group-by problem.generate.fruits --format latex)
+run_experiment(ma2023_tables4_6 embedded:ma2023_tables4_6)
+pickopt_step("Ma Tables 4-6 methods (LaTeX)" OUTPUT_FILE ${OUT}/tables/ma2023_methods.tex
+             ARGS report ${OUT}/runs/ma2023_tables4_6 --group-by entry,problem.generate.fruits
+             --metrics weighted_joint_cost,motion_time_s,runtime_s --format latex)
+run_experiment(ma2023_tables7_8 embedded:ma2023_tables7_8)
+pickopt_step("Ma Tables 7-8 (LaTeX)" OUTPUT_FILE ${OUT}/tables/ma2023_tables7_8.tex
+             ARGS report ${OUT}/runs/ma2023_tables7_8 --group-by entry,problem.generate.fruits
+             --metrics weighted_joint_cost,motion_time_s,distance_m --format latex)
+run_experiment(zhang2024_table6 embedded:zhang2024_table6)
+pickopt_step("Zhang Table 6 (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_table6.tex
+             ARGS report ${OUT}/runs/zhang2024_table6 --group-by entry,problem.generate.fruits
+             --metrics motion_time_s,weighted_joint_cost,runtime_s --format latex)
+pickopt_step("plan of 10 pears (JSON)" OUTPUT_FILE ${OUT}/data/ma2023_plan_pears10.json
+             ARGS plan --robot rocr6 --fruits ${PAPER_DIR}/data/pears10.csv --drop-off 0,-0.385,0.25 --solver multi-weight --format json)
+if(FIGURES)
+  pickopt_step("Figs. 11-13 (joint angles)" ARGS plot joints ${OUT}/data/ma2023_plan_pears10.json
+               --out ${OUT}/figures/ma2023_fig11_joints.png --data-out ${OUT}/figures/ma2023_fig11_joints.dat)
+endif()
+
 # ---- TSPLIB benchmark: solvers against proven optima --------------------------------------------------------------
 if(EXISTS ${SHARED_DATA}/tsplib/optima.csv)
   if(SIZE STREQUAL "ci")
@@ -271,6 +294,29 @@ if(EXISTS ${SHARED_DATA}/tsplib/optima.csv)
 else()
   set(skipped "${skipped}TSPLIB benchmark: no ${SHARED_DATA}/tsplib/optima.csv\n")
   message(STATUS "paper: not generated: TSPLIB benchmark (no ${SHARED_DATA}/tsplib/optima.csv; set -DSHARED_DATA=...)")
+endif()
+
+# Every \gtable{NAME} and \gfigure{NAME} of main.tex must have been written (figures only when drawn), unless its step
+# was skipped and recorded above: a table the text cites but no step makes is a failure here, not a silent
+# "not yet generated" box in the PDF.
+file(READ ${PAPER_DIR}/main.tex tex)
+string(REGEX MATCHALL "\\\\g(table|figure)(\\[[^]]*\\])?{[^}]+}" includes "${tex}")
+set(missing "")
+foreach(inc ${includes})
+  string(REGEX REPLACE ".*{([^}]+)}$" "\\1" name "${inc}")
+  if(inc MATCHES "^\\\\gtable")
+    set(file ${OUT}/tables/${name}.tex)
+  elseif(FIGURES)
+    set(file ${OUT}/figures/${name}.png)
+  else()
+    continue()
+  endif()
+  if(NOT EXISTS ${file} AND NOT (name STREQUAL "tsplib" AND skipped MATCHES "TSPLIB"))
+    list(APPEND missing ${file})
+  endif()
+endforeach()
+if(missing)
+  message(FATAL_ERROR "paper: main.tex includes files no step wrote: ${missing}")
 endif()
 
 configure_file(${PAPER_DIR}/main.tex ${OUT}/main.tex COPYONLY)
