@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config
   libeigen3-dev libceres-dev coinor-libipopt-dev libnlopt-cxx-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev liburdfdom-dev libopenmpi-dev openmpi-bin
-  gnuplot-nox libpcg-cpp-dev
+  gnuplot-nox libpcg-cpp-dev liborocos-kdl-dev
   clang libclang-rt-14-dev)  # clang + its runtime: the libFuzzer targets (fuzz/, scripts/run-fuzzers.sh)
 missing=()
 for p in "${packages[@]}"; do
