@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "pickopt/core/errors.hpp"
+#include "pickopt/core/text_io.hpp"
 #include "pickopt/experiments/cost_models.hpp"
 
 namespace pickopt::experiments {
@@ -163,6 +164,16 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   out.message = out.plan.message;
   out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg);
   for (const auto& v : out.plan.visits) out.exit_configs.push_back(problem->state_config(v.exit_state));
+  out.path.push_back(scene.initial);
+  for (std::size_t k = 0; k < out.plan.visits.size(); ++k) {
+    const auto& v = out.plan.visits[k];
+    const PickCycle& c = out.cycles.cycles[v.cycle];
+    out.path.push_back(c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)]);
+    out.path.push_back(c.pick.branches[static_cast<std::size_t>(v.pick_branch)]);
+    if (!out.cycles.drop_offs.empty()) out.path.push_back(out.exit_configs[k]);
+  }
+  out.wear = energy::rotation_wear(scene.robot, out.path);  // Ma et al. 2023 eq. 7 (gear damage needs torques)
+  out.wear_fingerprint = energy::wear_fingerprint(scene.robot);
   out.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -219,6 +230,18 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
          {"termination", o.termination}};
   if (std::isfinite(o.lower_bound)) j["lower_bound"] = o.lower_bound;
   if (!o.message.empty()) j["message"] = o.message;
+  json wear = json::array();
+  for (const auto& w : o.wear)
+    wear.push_back({{"name", w.name},
+                    {"outer_rotation_deg", w.outer_rotation_deg},
+                    {"inner_rotation_deg", w.inner_rotation_deg},
+                    {"outer_loss_ratio", w.outer_loss_ratio},
+                    {"inner_loss_ratio", w.inner_loss_ratio},
+                    {"gear_damage", w.gear_damage}});
+  j["wear"] = {{"fingerprint", o.wear_fingerprint},
+               {"loss_ratio_unit", "fraction of the rotor's life angle (Ma et al. 2023 eq. 7; Table 9 prints percent)"},
+               {"gear_damage_model", "none: needs output torques (not computed yet), 0"},
+               {"joints", wear}};
   if (!o.plan.rounds.empty()) {
     json rounds = json::array();
     const bool weighted = o.objective == "joint-weighted";
@@ -232,6 +255,48 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
     j["rounds_unit"] = weighted ? "weight x degrees (Ma Tables 4-6)" : joint_cost_model(o.objective, {}).unit;
   }
   return j;
+}
+
+PlanWear read_plan_wear(const std::string& path) {
+  const std::string text = read_text_file(path, "picking plan", "the output of pickopt plan --format json");
+  check_nesting_depth(text, path);
+  const json j = json::parse(text, nullptr, false);
+  const std::string allowed = "the output of pickopt plan --format json (with its wear block)";
+  auto fail = [&](const std::string& key, const std::string& what) -> void { throw InputError({path, 0, key}, "", what, allowed); };
+  if (j.is_discarded() || !j.is_object()) fail("", "not a JSON object");
+  auto text_at = [&](const json& o, const char* key, const std::string& at) {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_string()) fail(at + key, "missing or not a string");
+    return o[key].get<std::string>();
+  };
+  auto number_at = [&](const json& o, const char* key, const std::string& at) {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number() || !std::isfinite(o[key].get<double>()) || o[key].get<double>() < 0)
+      fail(at + key, "missing or not a finite number >= 0");
+    return o[key].get<double>();
+  };
+  PlanWear w;
+  w.source = path;
+  w.robot = text_at(j, "robot", "");
+  if (!j.contains("wear") || !j["wear"].is_object()) fail("wear", "missing (a plan written before pickopt had wear)");
+  const json& b = j["wear"];
+  w.fingerprint = text_at(b, "fingerprint", "wear.");
+  if (!j.contains("totals")) fail("totals", "missing");
+  w.task.source = path;
+  w.task.task_time_s = number_at(j["totals"], "task_time_s", "totals.");
+  if (!b.contains("joints") || !b["joints"].is_array() || b["joints"].empty() || b["joints"].size() > static_cast<std::size_t>(kMaxJoints))
+    fail("wear.joints", "not a list of 1 to 12 joints");
+  for (std::size_t i = 0; i < b["joints"].size(); ++i) {
+    const json& x = b["joints"][i];
+    const std::string at = fmt::format("wear.joints[{}].", i);
+    energy::JointWear jw;
+    jw.name = text_at(x, "name", at);
+    jw.outer_rotation_deg = number_at(x, "outer_rotation_deg", at);
+    jw.inner_rotation_deg = number_at(x, "inner_rotation_deg", at);
+    jw.outer_loss_ratio = number_at(x, "outer_loss_ratio", at);
+    jw.inner_loss_ratio = number_at(x, "inner_loss_ratio", at);
+    jw.gear_damage = number_at(x, "gear_damage", at);
+    w.task.joints.push_back(jw);
+  }
+  return w;
 }
 
 }  // namespace pickopt::experiments

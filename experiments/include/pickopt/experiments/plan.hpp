@@ -19,6 +19,7 @@
 #include "pickopt/core/picking.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/motion_time.hpp"
+#include "pickopt/energy/wear.hpp"
 #include "pickopt/experiments/task.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 #include "pickopt/solvers/solver.hpp"
@@ -72,6 +73,9 @@ struct PlanOutcome {
   double runtime_s = 0;
   std::uint64_t evaluations = 0;
   std::string termination, message;
+  std::vector<JointVector> path;              ///< the initial configuration, then every waypoint in order
+  std::vector<energy::JointWear> wear;        ///< rotor wear of the plan (Ma eq. 7), per joint
+  std::string wear_fingerprint;               ///< the robot's rotors, for the wear ledger
 };
 
 /// Check method, objective and options (InputError at the request's locations) before any IK.
@@ -81,5 +85,13 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& request);
 /// The JSON contract of `pickopt plan` (experiments/README or issue 10): order as 1-based fruit rows, waypoints in
 /// radians (and degrees), totals, unreachable fruits, proof, rounds for multi-weight.
 nlohmann::json plan_json(const PickScene& scene, const PlanOutcome& outcome);
+
+/// The wear block of a plan JSON (`pickopt wear --add`): robot, fingerprint, task time and per joint its wear.
+struct PlanWear {
+  std::string source, robot, fingerprint;
+  energy::LedgerTask task;
+};
+/// InputError naming the file and key when the file is not a plan JSON with a wear block.
+PlanWear read_plan_wear(const std::string& path);
 
 }  // namespace pickopt::experiments
