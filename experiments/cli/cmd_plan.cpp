@@ -123,6 +123,8 @@ void add_plan_command(CLI::App& app, Output& out) {
   add_seed_option(sub, "--seed", a.request.seed, "seed of a stochastic solver");
   add_real_option(sub, "--max-time", a.request.budget.max_time_s, 0, std::numeric_limits<double>::max(), "budget: wall seconds (0 = none)");
   add_real_option(sub, "--k", a.request.speed_ratio_k, 1, 1e6, "Ma eq. 3: the pick segment runs at the joint speed limits / k (paper: 10)");
+  add_real_option(sub, "--wear-inner-factor", a.request.wear.inner_factor, 0, 1e6,
+                  "inner-rotor turns per output turn for the loss ratios (0 = each joint's gear ratio; Ma Table 9 implies 1000)");
   sub->add_option("--profile", a.profile, "joint velocity profile for the motion time: trapezoid or s-curve (needs jerk limits)")->capture_default_str();
   sub->add_option("--weights", a.weights, "joint weights: reference-power (Ma Table 3: P / 1000 W) or sum (P / sum P)")->capture_default_str();
   add_format_option(sub, a.format);

@@ -172,8 +172,8 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
     out.path.push_back(c.pick.branches[static_cast<std::size_t>(v.pick_branch)]);
     if (!out.cycles.drop_offs.empty()) out.path.push_back(out.exit_configs[k]);
   }
-  out.wear = energy::rotation_wear(scene.robot, out.path);  // Ma et al. 2023 eq. 7 (gear damage needs torques)
-  out.wear_fingerprint = energy::wear_fingerprint(scene.robot);
+  out.wear = energy::rotation_wear(scene.robot, out.path, q.wear);  // Ma et al. 2023 eq. 7 (gear damage needs torques)
+  out.wear_fingerprint = energy::wear_fingerprint(scene.robot, q.wear);
   out.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

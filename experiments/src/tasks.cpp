@@ -737,6 +737,8 @@ class PlanTask final : public Task {
                 choice("objective", "joint-weighted", plan_objectives(),
                        "what the method minimises: Ma's weighted joint travel, motion time, tool travel (distance-2d, distance-3d)"),
                 real("k", "10", 1, false, "Ma eq. 3: the pick segment at the joint speed limits / k", 1e6),
+                real("wear_inner_factor", "0", 0, false,
+                     "inner-rotor turns per output turn for the loss ratios (0: each joint's gear ratio; Ma Table 9 implies 1000)", 1e6),
                 choice("profile", "trapezoid", {"trapezoid", "s-curve"}, "joint velocity profile for the motion time"),
                 choice("weights", "reference-power", {"reference-power", "sum"}, "joint weights: P / 1000 W (Ma Table 3) or P / sum P"),
             },
@@ -788,6 +790,7 @@ class PlanTask final : public Task {
     req.budget.max_time_s = c["budget"]["max_time_s"].get<double>();
     req.budget.cancel = q.cancel;
     req.speed_ratio_k = sc["k"].get<double>();
+    req.wear.inner_factor = sc["wear_inner_factor"].get<double>();
     req.motion.profile = sc["profile"].get<std::string>() == "s-curve" ? energy::MotionProfile::SCurve : energy::MotionProfile::Trapezoid;
     req.weights = sc["weights"].get<std::string>() == "sum" ? energy::WeightNormalisation::Sum : energy::WeightNormalisation::ReferencePower;
     const PlanOutcome o = plan_picking(p.scene, req);
@@ -812,6 +815,10 @@ class PlanTask final : public Task {
              {"order", order}};
     if (std::isfinite(o.lower_bound)) row["lower_bound"] = o.lower_bound;
     if (!o.message.empty()) row["message"] = o.message;
+    for (std::size_t i = 0; i < o.wear.size(); ++i) {  // Ma Table 9 in percent, per joint J1..Jn
+      row[fmt::format("wear.J{}.outer_loss_pct", i + 1)] = 100 * o.wear[i].outer_loss_ratio;
+      row[fmt::format("wear.J{}.inner_loss_pct", i + 1)] = 100 * o.wear[i].inner_loss_ratio;
+    }
     // Ma Tables 4-6: round, fruit, that round's weighted value (pickopt report --layout rounds); multi-weight+dp's
     // rounds are the greedy's, whose branches it then changes: only the greedy's own rows carry them
     if (!o.plan.rounds.empty() && req.method == "multi-weight") {

@@ -306,6 +306,9 @@ TEST(Tasks, PlanMethodsCompareOnTheSameScenes) {
       for (const auto& k : r["rounds"]) sum += k["weight"].get<double>();
       EXPECT_NEAR(sum, r["weighted_joint_cost"].get<double>(), 1e-9 * sum);
       EXPECT_THAT(r["rounds_unit"].get<std::string>(), HasSubstr("degrees"));
+      // Ma Table 9 per joint in percent: inner / outer = gear ratio (121) x outer life / inner life (30 / 1000 rpm)
+      EXPECT_GT(r["wear.J1.outer_loss_pct"].get<double>(), 0);
+      EXPECT_NEAR(r["wear.J1.inner_loss_pct"].get<double>() / r["wear.J1.outer_loss_pct"].get<double>(), 121 * 30.0 / 1000, 1e-9);
     } else {
       EXPECT_FALSE(r.contains("rounds")) << r["entry"];
     }
