@@ -27,6 +27,7 @@ set(pickopt_fuzz_readers
   transform_yaml=pickopt::calibration
   pick_scene=pickopt::core
   plan_json=pickopt::experiments
+  wear_ledger=pickopt::energy
   descriptor=pickopt::experiments)
 
 add_custom_target(fuzzers)

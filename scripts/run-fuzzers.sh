@@ -38,7 +38,7 @@ case $build in /*) ;; *) build=$PWD/$build ;; esac
 max_len_of() {
   case $1 in
     moveit_json | urdf) echo 65536 ;;
-    camodocal_yaml | robot_yaml | descriptor | plan_json) echo 16384 ;;
+    camodocal_yaml | robot_yaml | descriptor | plan_json | wear_ledger) echo 16384 ;;
     tsplib | intrinsics_yaml | transform_yaml | pick_scene) echo 8192 ;;
     *) echo 4096 ;;
   esac
