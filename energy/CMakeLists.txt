@@ -1,1 +1,1 @@
-pickopt_library(energy DEPS pickopt::core PRIVATE_DEPS nlohmann_json::nlohmann_json)
+pickopt_library(energy DEPS pickopt::core PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json)

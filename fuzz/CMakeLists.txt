@@ -28,6 +28,7 @@ set(pickopt_fuzz_readers
   pick_scene=pickopt::core
   plan_json=pickopt::experiments
   wear_ledger=pickopt::energy
+  measured_runs=pickopt::energy
   descriptor=pickopt::experiments)
 
 add_custom_target(fuzzers)

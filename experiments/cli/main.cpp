@@ -54,6 +54,7 @@ void add_commands(CLI::App& app, Output& out) {
   pickopt::cli::add_solvers_command(app, out);
   pickopt::cli::add_objectives_command(app, out);
   pickopt::cli::add_wear_command(app, out);
+  pickopt::cli::add_energy_command(app, out);
   pickopt::cli::add_bench_command(app, out);
   pickopt::cli::add_run_command(app, out);
   pickopt::cli::add_merge_command(app, out);

@@ -103,6 +103,7 @@ void add_solve_command(CLI::App& app, Output& out);       // experiments/src/cmd
 void add_solvers_command(CLI::App& app, Output& out);     // experiments/src/cmd_solve.cpp
 void add_objectives_command(CLI::App& app, Output& out);  // experiments/src/cmd_solve.cpp
 void add_wear_command(CLI::App& app, Output& out);        // experiments/cli/cmd_wear.cpp
+void add_energy_command(CLI::App& app, Output& out);      // experiments/cli/cmd_energy.cpp
 void add_bench_command(CLI::App& app, Output& out);       // experiments/src/cmd_bench.cpp
 void add_run_command(CLI::App& app, Output& out);         // experiments/src/cmd_run.cpp
 void add_merge_command(CLI::App& app, Output& out);       // experiments/src/cmd_run.cpp

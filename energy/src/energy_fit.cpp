@@ -1,0 +1,245 @@
+// Fitting energy-model coefficients to measured runs (energy_fit.hpp). Ceres stays in this one translation unit.
+#include "pickopt/energy/energy_fit.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "pickopt/core/options.hpp"
+#include "pickopt/core/text_io.hpp"
+
+namespace pickopt::energy {
+namespace {
+
+constexpr double kJPerWh = 3600.0;
+constexpr double kMaxQuantity = 1e15;
+
+struct TermInfo {
+  const char* name;
+  const char* unit;
+  const char* quantity;  ///< the runs-file column it multiplies ("" for offset)
+};
+constexpr TermInfo kTerms[] = {{"p0", "W", "time_s"},
+                               {"mech", "J/J", "mech_positive_j"},
+                               {"copper", "ohm", "copper_a2s"},
+                               {"rotation", "J/rad", "rotation_rad"},
+                               {"offset", "J", ""}};
+
+const TermInfo& term_info(const std::string& name) {
+  for (const auto& t : kTerms)
+    if (name == t.name) return t;
+  throw std::logic_error("energy fit: unknown term " + name);
+}
+
+double quantity(const MeasuredRun& r, const std::string& term) {
+  if (term == "p0") return r.time_s;
+  if (term == "mech") return r.mech_positive_j;
+  if (term == "copper") return r.copper_a2s;
+  if (term == "rotation") return r.rotation_rad;
+  return 1.0;  // offset
+}
+
+/// The residual of one run, in Wh: (sum_k theta_k x_k - E) / 3600. Linear: the Jacobian is x / 3600.
+class RunResidual final : public ceres::CostFunction {
+ public:
+  RunResidual(std::vector<double> x, double measured_j) : x_(std::move(x)), e_(measured_j) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(x_.size()));
+  }
+  bool Evaluate(double const* const* p, double* residual, double** jacobian) const override {
+    double s = -e_;
+    for (std::size_t k = 0; k < x_.size(); ++k) s += p[0][k] * x_[k];
+    residual[0] = s / kJPerWh;
+    if (jacobian && jacobian[0])
+      for (std::size_t k = 0; k < x_.size(); ++k) jacobian[0][k] = x_[k] / kJPerWh;
+    return true;
+  }
+
+ private:
+  std::vector<double> x_;
+  double e_;
+};
+
+std::string joined(const std::vector<std::string>& v) { return fmt::format("{}", fmt::join(v, ", ")); }
+
+}  // namespace
+
+const std::vector<std::string>& energy_fit_terms() {
+  static const std::vector<std::string> t = [] {
+    std::vector<std::string> v;
+    for (const auto& x : kTerms) v.emplace_back(x.name);
+    return v;
+  }();
+  return t;
+}
+
+std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std::string& source) {
+  const auto lines = split_lines(text);
+  std::size_t first = 0;
+  while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
+  const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad]";
+  if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
+  const auto header = split_trimmed(lines[first], ',');
+  std::map<std::string, std::size_t> col;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad"};
+    if (std::find(known.begin(), known.end(), header[c]) == known.end())
+      throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "unknown column" + did_you_mean(header[c], known), joined(known));
+    if (!col.emplace(header[c], c).second) throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "column given twice", allowed);
+  }
+  for (const char* required : {"id", "measured_wh", "time_s"})
+    if (!col.count(required)) throw InputError({source, static_cast<int>(first + 1), required}, "", "missing column", allowed);
+  std::vector<MeasuredRun> runs;
+  for (std::size_t i = first + 1; i < lines.size(); ++i) {
+    const std::string l = trim(lines[i]);
+    if (l.empty() || l[0] == '#') continue;
+    const int lineno = static_cast<int>(i + 1);
+    const auto cells = split_trimmed(lines[i], ',');
+    if (cells.size() != header.size())
+      throw InputError({source, lineno, ""}, l, fmt::format("{} cells, the header has {}", cells.size(), header.size()), allowed);
+    MeasuredRun r;
+    r.line = lineno;
+    r.id = cells[col["id"]];
+    auto real = [&](const char* name, double lo) { return parse_real(cells[col[name]], {source, lineno, name}, lo, kMaxQuantity); };
+    r.measured_wh = real("measured_wh", 0);
+    r.time_s = real("time_s", 0);
+    if (!(r.measured_wh > 0)) throw InputError({source, lineno, "measured_wh"}, cells[col["measured_wh"]], "a run uses some energy", "> 0 Wh");
+    if (!(r.time_s > 0)) throw InputError({source, lineno, "time_s"}, cells[col["time_s"]], "a run takes some time", "> 0 s");
+    if (col.count("mech_positive_j")) r.mech_positive_j = real("mech_positive_j", 0);
+    if (col.count("copper_a2s")) r.copper_a2s = real("copper_a2s", 0);
+    if (col.count("rotation_rad")) r.rotation_rad = real("rotation_rad", 0);
+    runs.push_back(r);
+  }
+  if (runs.empty()) throw InputError({source, 0, ""}, "", "no runs", "at least one row below the header");
+  return runs;
+}
+
+std::vector<MeasuredRun> read_measured_runs(const std::string& path) {
+  return parse_measured_runs(read_text_file(path, "measured runs", "a CSV id,measured_wh,time_s[,...]"), path);
+}
+
+EnergyFit fit_energy(const std::vector<MeasuredRun>& runs, const EnergyFitOptions& o, const InputError::Where& where) {
+  const auto& names = energy_fit_terms();
+  if (o.terms.empty()) throw InputError(where, "", "no terms to fit", joined(names));
+  for (std::size_t k = 0; k < o.terms.size(); ++k) {
+    if (std::find(names.begin(), names.end(), o.terms[k]) == names.end())
+      throw InputError(where, o.terms[k], "unknown term" + did_you_mean(o.terms[k], names), joined(names));
+    if (std::find(o.terms.begin(), o.terms.begin() + static_cast<std::ptrdiff_t>(k), o.terms[k]) != o.terms.begin() + static_cast<std::ptrdiff_t>(k))
+      throw InputError(where, o.terms[k], "term given twice", joined(names));
+  }
+  if (!(o.huber_wh >= 0) || !std::isfinite(o.huber_wh)) throw InputError(where, format_number(o.huber_wh), "Huber scale out of range", ">= 0 Wh");
+  const std::size_t n = runs.size(), k = o.terms.size();
+  std::vector<std::string> available;  // the terms whose quantity every run has
+  for (const auto& t : names)
+    if (std::all_of(runs.begin(), runs.end(), [&](const MeasuredRun& r) { return !std::isnan(quantity(r, t)); })) available.push_back(t);
+  for (const auto& t : o.terms)
+    for (const auto& r : runs)
+      if (std::isnan(quantity(r, t)))
+        throw InputError(where, t, fmt::format("run {} (line {}) has no {} column", r.id, r.line, term_info(t).quantity),
+                         "--terms from what these runs have: " + joined(available) +
+                             (available.size() <= 2 ? " (runs with only time and energy determine P0 and a fixed offset, nothing else)" : ""));
+  // what the runs determine: X (n x k), columns scaled; a term is determined iff no null-space direction touches it
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < k; ++j) X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = quantity(runs[i], o.terms[j]);
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    const double norm = X.col(j).norm();
+    if (norm > 0) X.col(j) /= norm;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);
+  const Eigen::VectorXd s = svd.singularValues();
+  const double tol = 1e-9 * std::max(1.0, s.size() > 0 ? s[0] : 0.0);
+  Eigen::Index rank = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) rank += s[i] > tol;
+  if (static_cast<std::size_t>(rank) < k) {
+    const Eigen::MatrixXd null = svd.matrixV().rightCols(static_cast<Eigen::Index>(k) - rank);
+    std::vector<std::string> determined, not_determined;
+    for (std::size_t j = 0; j < k; ++j) (null.row(static_cast<Eigen::Index>(j)).norm() < 1e-6 ? determined : not_determined).push_back(o.terms[j]);
+    const std::string why = n < k ? fmt::format("{} run(s) for {} coefficients", n, k)
+                                  : "the runs' quantities for " + joined(not_determined) + " are proportional to each other's or to the other terms'";
+    throw InputError(where, joined(o.terms), "under-determined fit: " + why,
+                     determined.empty() ? "more runs, with quantities that vary independently"
+                                        : "--terms " + joined(determined) + " (what these runs determine), or more runs that vary the others");
+  }
+  // the fit: theta >= 0, optionally Huber
+  std::vector<double> theta(k, 0.0);
+  {
+    // start from the unconstrained least-squares solution clipped at 0 (the problem is linear)
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k));
+    Eigen::VectorXd b(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < k; ++j) A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = quantity(runs[i], o.terms[j]);
+      b[static_cast<Eigen::Index>(i)] = runs[i].measured_wh * kJPerWh;
+    }
+    const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+    for (std::size_t j = 0; j < k; ++j) theta[j] = std::max(0.0, x[static_cast<Eigen::Index>(j)]);
+  }
+  ceres::Problem::Options popt;
+  popt.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(popt);
+  for (const auto& r : runs) {
+    std::vector<double> x;
+    for (const auto& t : o.terms) x.push_back(quantity(r, t));
+    problem.AddResidualBlock(new RunResidual(std::move(x), r.measured_wh * kJPerWh), o.huber_wh > 0 ? new ceres::HuberLoss(o.huber_wh) : nullptr,
+                             theta.data());
+  }
+  for (std::size_t j = 0; j < k; ++j) problem.SetParameterLowerBound(theta.data(), static_cast<int>(j), 0.0);
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::DENSE_QR;
+  sopt.max_num_iterations = 200;
+  sopt.function_tolerance = 1e-15;
+  sopt.gradient_tolerance = 1e-15;
+  sopt.parameter_tolerance = 1e-15;
+  sopt.logging_type = ceres::SILENT;
+  sopt.num_threads = 1;
+  ceres::Solver::Summary report;
+  ceres::Solve(sopt, &problem, &report);
+  if (!report.IsSolutionUsable()) throw InfeasibleError("energy fit: Ceres found no usable solution: " + report.message);
+
+  EnergyFit f;
+  f.runs = n;
+  f.solver_report = std::string(ceres::TerminationTypeToString(report.termination_type)) + ": " + report.message;
+  double ssr = 0;
+  for (const auto& r : runs) {
+    double e = 0;
+    for (std::size_t j = 0; j < k; ++j) e += theta[j] * quantity(r, o.terms[j]);
+    const double res = e / kJPerWh - r.measured_wh;
+    f.residual_wh.push_back(res);
+    ssr += res * res;
+  }
+  f.rms_residual_wh = std::sqrt(ssr / static_cast<double>(n));
+  std::vector<double> se(k, std::numeric_limits<double>::quiet_NaN());
+  if (n > k) {
+    ceres::Covariance::Options copt;
+    copt.algorithm_type = ceres::DENSE_SVD;
+    copt.num_threads = 1;
+    ceres::Covariance covariance(copt);
+    std::vector<double> c(k * k);
+    const std::vector<std::pair<const double*, const double*>> blocks{{theta.data(), theta.data()}};
+    if (covariance.Compute(blocks, &problem) && covariance.GetCovarianceBlock(theta.data(), theta.data(), c.data())) {
+      const double variance = ssr / static_cast<double>(n - k);  // a-posteriori, Wh^2 (residuals are in Wh)
+      for (std::size_t j = 0; j < k; ++j) se[j] = std::sqrt(std::max(0.0, c[j * k + j] * variance));
+    } else {
+      f.notes.push_back("standard errors not computed: ceres::Covariance failed (rank-deficient Jacobian at the solution)");
+    }
+  } else {
+    f.notes.push_back(fmt::format("{} runs for {} coefficients: an exact fit, no standard errors (record more runs)", n, k));
+  }
+  for (std::size_t j = 0; j < k; ++j) {
+    FittedCoefficient c;
+    c.term = o.terms[j];
+    c.unit = term_info(o.terms[j]).unit;
+    c.value = theta[j];
+    if (!std::isnan(se[j])) c.std_error = se[j];
+    c.at_bound = theta[j] <= 1e-12;
+    if (c.at_bound) f.notes.push_back(c.term + " is at its bound 0: the runs would rather have it negative");
+    f.coefficients.push_back(c);
+  }
+  return f;
+}
+
+}  // namespace pickopt::energy
