@@ -1,1 +1,3 @@
-pickopt_library(energy DEPS pickopt::core)
+find_package(orocos_kdl REQUIRED)  # Debian liborocos-kdl-dev: recursive Newton-Euler (dynamics.cpp)
+pickopt_library(energy DEPS pickopt::core PRIVATE_DEPS ${orocos_kdl_LIBRARIES})
+target_include_directories(pickopt_energy SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -1,9 +1,12 @@
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+
+#include <Eigen/Eigenvalues>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/options.hpp"
@@ -79,9 +82,50 @@ struct Reader {
   }
 };
 
+// joints[i].link: {mass_kg, com_m: [x, y, z], inertia_kg_m2: [ixx, ixy, ixz, iyy, iyz, izz]} in chain frame i.
+LinkInertial read_link(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.only_keys(n, {"mass_kg", "com_m", "inertia_kg_m2"}, path);
+  LinkInertial l;
+  l.mass_kg = r.number_key(n, "mass_kg", path, "a mass >= 0 kg");
+  if (!(l.mass_kg >= 0))
+    throw InputError(r.at(n["mass_kg"], path + ".mass_kg"), format_number(l.mass_kg), "negative link mass", ">= 0 kg");
+  const auto c = r.numbers(r.require(n, "com_m", path, "[x, y, z] in metres, chain frame"), path + ".com_m", 3);
+  l.com_m = Eigen::Vector3d(c[0], c[1], c[2]);
+  const std::string ik = path + ".inertia_kg_m2";
+  const auto v = r.numbers(r.require(n, "inertia_kg_m2", path, "[ixx, ixy, ixz, iyy, iyz, izz] in kg m^2"), ik, 6);
+  l.inertia_kg_m2 << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+  if (!l.inertia_kg_m2.isZero(0)) {  // all zero is a point mass; otherwise a proper rigid-body inertia
+    const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(l.inertia_kg_m2, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (!(min_eig > 0))
+      throw InputError(r.at(n["inertia_kg_m2"], ik), fmt::format("smallest eigenvalue {:.6g}", min_eig),
+                       "the inertia matrix is not positive definite",
+                       "a positive-definite [ixx, ixy, ixz, iyy, iyz, izz] about the centre of mass, or all zero (point mass)");
+  }
+  l.known = true;
+  return l;
+}
+
+// joints[i].motor: every key optional, 0 = unknown / none.
+MotorSpec read_motor(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.only_keys(n, {"torque_constant_nm_a", "resistance_ohm", "rotor_inertia_kg_m2", "coulomb_nm", "viscous_nm_s"}, path);
+  auto non_negative = [&](const std::string& key, const std::string& unit) {
+    if (!n[key]) return 0.0;
+    const double v = r.number(n[key], path + "." + key);
+    if (!(v >= 0)) throw InputError(r.at(n[key], path + "." + key), format_number(v), "must not be negative", ">= 0 " + unit + " (0 = unknown)");
+    return v;
+  };
+  MotorSpec m;
+  m.torque_constant_nm_a = non_negative("torque_constant_nm_a", "Nm/A (motor side)");
+  m.winding_resistance_ohm = non_negative("resistance_ohm", "ohm");
+  m.rotor_inertia_kg_m2 = non_negative("rotor_inertia_kg_m2", "kg m^2 (motor side)");
+  m.coulomb_friction_nm = non_negative("coulomb_nm", "Nm (output side)");
+  m.viscous_friction_nm_s = non_negative("viscous_nm_s", "Nm s/rad (output side)");
+  return m;
+}
+
 JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& path) {
   r.only_keys(j, {"name", "limits_deg", "max_velocity_rad_s", "max_acceleration_rad_s2", "max_jerk_rad_s3",
-                  "rated_power_w", "gear_ratio", "rotor"},
+                  "rated_power_w", "gear_ratio", "rotor", "link", "motor"},
               path);
   JointSpec s;
   s.name = r.text(r.require(j, "name", path, "a joint name"), path + ".name");
@@ -107,6 +151,8 @@ JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& pa
   s.rotor.inner_rated_speed_rpm = r.number_key(rotor, "inner_rated_speed_rpm", rp, "rpm");
   s.rotor.outer_rated_speed_rpm = r.number_key(rotor, "outer_rated_speed_rpm", rp, "rpm");
   s.rotor.life_h = r.number_key(rotor, "life_h", rp, "hours");
+  if (j["link"]) s.link = read_link(r, j["link"], path + ".link");
+  if (j["motor"]) s.motor = read_motor(r, j["motor"], path + ".motor");
   return s;
 }
 
@@ -116,7 +162,8 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
   Reader r{source};
   const YAML::Node root = load_yaml(yaml_text, source);
   if (!root.IsMap()) throw InputError({source, 1, ""}, "", "a robot description must be a YAML mapping");
-  r.only_keys(root, {"name", "description", "convention", "analytic_ik", "reach_m", "weight_reference_power_w", "dh", "joints", "base", "tool"}, "");
+  r.only_keys(root, {"name", "description", "convention", "analytic_ik", "reach_m", "weight_reference_power_w", "dh", "joints", "base", "tool",
+                    "idle_power_w", "payload_kg"}, "");
   RobotModel m;
   m.source = source;
   m.name = r.text(r.require(root, "name", "", "the robot's name"), "name");
@@ -132,6 +179,15 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
     if (!(m.weight_reference_power_w > 0))
       throw InputError(r.at(root["weight_reference_power_w"], "weight_reference_power_w"), format_number(m.weight_reference_power_w),
                        "out of range", "a power > 0 W (Ma et al. 2023 Table 3 divides by 1000 W)");
+  }
+
+  for (const char* key : {"idle_power_w", "payload_kg"}) {
+    if (!root[key]) continue;
+    const double v = r.number(root[key], key);
+    if (!(v >= 0))
+      throw InputError(r.at(root[key], key), format_number(v), "must not be negative",
+                       std::string(key) == "payload_kg" ? ">= 0 kg (gripper + fruit at the tool point)" : ">= 0 W");
+    (std::string(key) == "payload_kg" ? m.payload_kg : m.idle_power_w) = v;
   }
 
   const YAML::Node dh = r.require(root, "dh", "", "a list of [alpha deg, a m, theta offset deg, d m] rows");

@@ -5,7 +5,10 @@
 // - fixed joints after the last movable joint go into that joint's `post`, so fk(robot, q, false) is the
 //   pose of tip_link and `tool` stays identity for the user's tool;
 // - continuous joints get the limits [-2 pi, 2 pi] (one full turn each way, the range the AUBO URDF uses);
-// - URDF has no acceleration, rated power or (in urdfdom) gear ratio: they stay 0, 0 and 1 (unknown).
+// - URDF has no acceleration, rated power or (in urdfdom) gear ratio: they stay 0, 0 and 1 (unknown);
+// - joint i's LinkInertial is its child link's <inertial> plus those of every link fixed to it (recursively
+//   through fixed joints, including the links after the last movable joint), in chain frame i; known = true when
+//   at least one of them has an <inertial>. Links behind another movable joint off the chain are not included.
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -120,6 +123,45 @@ std::string joint_type_name(int type) {
   }
 }
 
+/// Sums rigid bodies in one frame: mass, first moment and inertia about the frame origin.
+struct MassSum {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_origin = Eigen::Matrix3d::Zero();
+  bool known = false;
+  void add(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& i_com) {
+    mass += m;
+    first_moment += m * c;
+    inertia_origin += i_com + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());  // parallel axis
+    known = true;
+  }
+  LinkInertial inertial() const {
+    LinkInertial l;
+    l.known = known;
+    l.mass_kg = mass;
+    if (mass > 0) l.com_m = first_moment / mass;
+    l.inertia_kg_m2 = inertia_origin - mass * (l.com_m.squaredNorm() * Eigen::Matrix3d::Identity() - l.com_m * l.com_m.transpose());
+    return l;
+  }
+};
+
+/// Adds `link` (pose `frame_link` in the sum's frame) and every link fixed to it.
+void add_fixed_subtree(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& link,
+                       const Eigen::Isometry3d& frame_link, MassSum& sum, int depth = 0) {
+  if (depth > static_cast<int>(model.links_.size())) return;  // a loop cannot occur in a parsed tree; stay safe
+  if (const auto& in = link->inertial) {
+    const Eigen::Isometry3d at_com = frame_link * to_isometry(in->origin);
+    Eigen::Matrix3d i;
+    i << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
+    sum.add(in->mass, at_com.translation(), at_com.linear() * i * at_com.linear().transpose());
+  }
+  for (const auto& cj : link->child_joints) {
+    if (!cj || cj->type != urdf::Joint::FIXED) continue;
+    if (const auto child = model.getLink(cj->child_link_name))
+      add_fixed_subtree(model, child, frame_link * to_isometry(cj->parent_to_joint_origin_transform), sum, depth + 1);
+  }
+}
+
 }  // namespace
 
 RobotModel load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link) {
@@ -166,6 +208,7 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
   robot.description = "URDF chain " + base_link + " -> " + tip_link + " of " + path;
   robot.analytic_ik = false;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed transforms since the last movable joint
+  std::vector<urdf::LinkConstSharedPtr> moved_links;          // child link of each movable joint
   for (const auto& j : joints) {
     const std::string joint_name = guard.restore(j->name);
     const Eigen::Isometry3d origin = to_isometry(j->parent_to_joint_origin_transform);
@@ -189,6 +232,7 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
     cj.pre = pending * origin;
     cj.axis = axis.normalized();
     robot.chain.push_back(cj);
+    moved_links.push_back(model->getLink(j->child_link_name));
     pending = Eigen::Isometry3d::Identity();
 
     JointSpec spec;
@@ -215,6 +259,13 @@ RobotModel load_urdf_chain(const std::string& path, const std::string& base_link
     throw InputError({path, 0, "tip_link"}, tip_link, "no revolute or continuous joint between '" + base_link + "' and '" + tip_link + "'",
                      "a chain with at least one movable joint");
   robot.chain.back().post = pending;  // trailing fixed joints: tip_link pose = flange, tool stays identity
+  for (std::size_t i = 0; i < moved_links.size(); ++i) {
+    // Chain frame i is the child link's frame, except the last, which `post` moved on to tip_link.
+    const Eigen::Isometry3d frame_link = i + 1 == moved_links.size() ? pending.inverse() : Eigen::Isometry3d::Identity();
+    MassSum sum;
+    if (moved_links[i]) add_fixed_subtree(*model, moved_links[i], frame_link, sum);
+    robot.joints[i].link = sum.inertial();
+  }
   return robot;
 }
 

@@ -1,5 +1,6 @@
 #include "pickopt/energy/motion_time.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -99,6 +100,101 @@ SegmentTime segment_time(const RobotModel& robot, const JointVector& from, const
                                      js.max_acceleration_rad_s2, js.max_jerk_rad_s3, opt.profile);
     if (t > out.time_s) out = {t, static_cast<int>(i)};
   }
+  return out;
+}
+
+SegmentTrajectory::SegmentTrajectory(const RobotModel& robot, const JointVector& from, const JointVector& to,
+                                     const MotionOptions& opt)
+    : from_(from), to_(to), delta_(to - from) {
+  const SegmentTime st = segment_time(robot, from, to, opt);
+  duration_s_ = st.time_s;
+  slowest_joint_ = st.slowest_joint;
+  if (st.slowest_joint < 0 || !(st.time_s > 0)) return;
+  const JointSpec& js = robot.joints[static_cast<std::size_t>(st.slowest_joint)];
+  const double d = std::abs(delta_[st.slowest_joint]);
+  const double v = js.max_velocity_rad_s * opt.speed_scale, a = js.max_acceleration_rad_s2;
+  // The slowest joint's profile in its own units (rad), normalised by d to s in [0, 1].
+  if (opt.profile == MotionProfile::Trapezoid) {
+    if (d < v * v / a) {  // triangular, as trapezoid_time
+      const double ta = std::sqrt(d / a);
+      add_phase(ta, 0, a / d);
+      add_phase(ta, 0, -a / d);
+    } else {
+      add_phase(v / a, 0, a / d);
+      add_phase(d / v - v / a, 0, 0);
+      add_phase(v / a, 0, -a / d);
+    }
+  } else {
+    const double j = js.max_jerk_rad_s3;
+    double tj = a / j, ta = 0, tv = 0;  // jerk, constant-acceleration and cruise times, as scurve_time's cases
+    const double t_acc = v * j >= a * a ? v / a + tj : 2 * std::sqrt(v / j);
+    if (d >= v * t_acc) {
+      if (v * j >= a * a) ta = v / a - tj;
+      else tj = std::sqrt(v / j);
+      tv = d / v - t_acc;
+    } else if (d <= 2 * a * a * a / (j * j)) {
+      tj = std::cbrt(d / (2 * j));
+    } else {
+      ta = (std::sqrt(tj * tj + 4 * d / a) - tj) / 2 - tj;  // d = a (tj + ta)(2 tj + ta)
+    }
+    const double jn = j / d, cont = std::nan("");
+    add_phase(tj, jn, 0);
+    add_phase(ta, 0, cont);
+    add_phase(tj, -jn, cont);
+    add_phase(tv, 0, cont);
+    add_phase(tj, -jn, cont);
+    add_phase(ta, 0, cont);
+    add_phase(tj, jn, cont);
+  }
+  boundaries_[phase_count_] = duration_s_;  // the closed form's time; the sum of the phases differs by rounding only
+}
+
+// Appends a phase starting where the previous one ends; start_acceleration NaN = continue the previous acceleration.
+void SegmentTrajectory::add_phase(double duration_s, double jerk, double start_acceleration) {
+  if (!(duration_s > 0)) return;
+  Phase p;
+  double t0 = 0;
+  if (phase_count_ > 0) {
+    const Phase& q = phases_[phase_count_ - 1];
+    const double h = boundaries_[phase_count_] - boundaries_[phase_count_ - 1];
+    p.s = q.s + q.v * h + q.a * h * h / 2 + q.jerk * h * h * h / 6;
+    p.v = q.v + q.a * h + q.jerk * h * h / 2;
+    p.a = q.a + q.jerk * h;
+    t0 = boundaries_[phase_count_];
+  }
+  if (!std::isnan(start_acceleration)) p.a = start_acceleration;
+  p.jerk = jerk;
+  phases_[phase_count_] = p;
+  boundaries_[phase_count_] = t0;
+  boundaries_[++phase_count_] = t0 + duration_s;
+}
+
+void SegmentTrajectory::sample(double t_s, JointState& out) const {
+  double s = 0, v = 0, a = 0;
+  if (phase_count_ > 0) {
+    const double t = std::clamp(t_s, 0.0, duration_s_);
+    std::size_t k = 0;
+    while (k + 1 < phase_count_ && t >= boundaries_[k + 1]) ++k;
+    const Phase& p = phases_[k];
+    const double h = t - boundaries_[k];
+    s = p.s + p.v * h + p.a * h * h / 2 + p.jerk * h * h * h / 6;
+    v = p.v + p.a * h + p.jerk * h * h / 2;
+    a = p.a + p.jerk * h;
+    if (t >= duration_s_) {  // arrive exactly: q(T) = to
+      out.q = to_;
+      out.qd.setZero(to_.size());
+      out.qdd.setZero(to_.size());
+      return;
+    }
+  }
+  out.q = from_ + delta_ * s;
+  out.qd = delta_ * v;
+  out.qdd = delta_ * a;
+}
+
+JointState SegmentTrajectory::at(double t_s) const {
+  JointState out;
+  sample(t_s, out);
   return out;
 }
 

@@ -254,5 +254,85 @@ TEST(RobotModel, BuildingAChainBeyondTheJointLimitIsAnInputError) {
   EXPECT_EQ(r.dof(), static_cast<std::size_t>(kMaxJoints));
 }
 
+// ---- mass properties, motors, idle power and payload (issue 11) ----------------------------------------------
+std::string with_link_and_motor(const std::string& link, const std::string& motor) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("life_h: 1000}}\n"), 15, "life_h: 1000},\n     link: " + link + ",\n     motor: " + motor + "}\n");
+  return y;
+}
+const char* const kLink = "{mass_kg: 2, com_m: [0.1, 0, 0], inertia_kg_m2: [0.01, 0, 0, 0.02, 0, 0.02]}";
+const char* const kMotor = "{torque_constant_nm_a: 0.07, resistance_ohm: 0.4, rotor_inertia_kg_m2: 2e-4, coulomb_nm: 1, viscous_nm_s: 0.5}";
+
+TEST(RobotYaml, LinkAndMotorAreReadInSiUnits) {
+  const RobotModel r = robot_from_yaml(with_link_and_motor(kLink, kMotor) + "idle_power_w: 46\npayload_kg: 0.5\n", "ok.yaml");
+  const JointSpec& j = r.joints[0];
+  EXPECT_TRUE(j.link.known);
+  EXPECT_EQ(j.link.mass_kg, 2.0);
+  EXPECT_EQ(j.link.com_m, Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_EQ(j.link.inertia_kg_m2.diagonal(), Eigen::Vector3d(0.01, 0.02, 0.02));
+  EXPECT_EQ(j.motor.torque_constant_nm_a, 0.07);
+  EXPECT_EQ(j.motor.winding_resistance_ohm, 0.4);
+  EXPECT_EQ(j.motor.rotor_inertia_kg_m2, 2e-4);
+  EXPECT_EQ(j.motor.coulomb_friction_nm, 1.0);
+  EXPECT_EQ(j.motor.viscous_friction_nm_s, 0.5);
+  EXPECT_EQ(r.idle_power_w, 46.0);
+  EXPECT_EQ(r.payload_kg, 0.5);
+  // Without the keys: unknown inertial, no motor data, no idle power, no payload.
+  const RobotModel bare = robot_from_yaml(aubo_yaml(), "ok.yaml");
+  EXPECT_FALSE(bare.joints[0].link.known);
+  EXPECT_EQ(bare.joints[0].motor.winding_resistance_ohm, 0.0);
+  EXPECT_EQ(bare.idle_power_w, 0.0);
+  EXPECT_EQ(bare.payload_kg, 0.0);
+  // The off-diagonal entries land symmetrically: [ixx, ixy, ixz, iyy, iyz, izz].
+  const RobotModel off = robot_from_yaml(
+      with_link_and_motor("{mass_kg: 1, com_m: [0, 0, 0], inertia_kg_m2: [0.3, 0.01, 0.02, 0.4, 0.03, 0.5]}", "{}"), "ok.yaml");
+  Eigen::Matrix3d expected;
+  expected << 0.3, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.5;
+  EXPECT_EQ(off.joints[0].link.inertia_kg_m2, expected);
+}
+
+TEST(RobotYaml, ShippedArmsCarryTheirInertialsAndMotors) {
+  const RobotModel aubo = load_robot("aubo_i5");
+  EXPECT_DOUBLE_EQ(aubo.joints[1].link.mass_kg, 10.836261);  // AUBO URDF upperArm_Link
+  EXPECT_DOUBLE_EQ(aubo.joints[1].link.com_m.x(), 0.2040);
+  EXPECT_NEAR(aubo.joints[0].motor.torque_constant_nm_a * aubo.joints[0].gear_ratio, 8.72, 1e-10);  // URDF motor_constant
+  EXPECT_NEAR(aubo.joints[5].motor.torque_constant_nm_a * aubo.joints[5].gear_ratio, 7.092, 1e-10);
+  EXPECT_DOUBLE_EQ(aubo.joints[0].motor.rotor_inertia_kg_m2, 2.027236783e-4);  // URDF inertia, read as kg cm^2
+  EXPECT_EQ(aubo.idle_power_w, 46.0);
+  for (const std::string name : {"aubo_i5", "rocr6"})
+    for (const JointSpec& j : load_robot(name).joints) EXPECT_TRUE(j.link.known) << name << " " << j.name;
+}
+
+TEST(RobotYaml, NegativeMassIsRejectedAtItsKeyAndLine) {
+  expect_input_error(with_link_and_motor("{mass_kg: -2, com_m: [0, 0, 0], inertia_kg_m2: [1, 0, 0, 1, 0, 1]}", "{}"),
+                     "joints[0].link.mass_kg", 8, "negative link mass");
+}
+
+TEST(RobotYaml, NonPositiveDefiniteInertiaIsRejected) {
+  expect_input_error(with_link_and_motor("{mass_kg: 2, com_m: [0, 0, 0], inertia_kg_m2: [0.01, 0.5, 0, 0.01, 0, 0.01]}", "{}"),
+                     "joints[0].link.inertia_kg_m2", 8, "not positive definite");
+  expect_input_error(with_link_and_motor("{mass_kg: 2, com_m: [0, 0, 0], inertia_kg_m2: [0.01, 0, 0, 0.01, 0]}", "{}"),
+                     "joints[0].link.inertia_kg_m2", 8, "exactly 6 numbers");
+  // All zero is a point mass and accepted.
+  EXPECT_NO_THROW(robot_from_yaml(with_link_and_motor("{mass_kg: 2, com_m: [0.5, 0, 0], inertia_kg_m2: [0, 0, 0, 0, 0, 0]}", "{}"), "ok.yaml"));
+}
+
+TEST(RobotYaml, NegativeResistanceAndUnknownMotorKeyAreRejected) {
+  expect_input_error(with_link_and_motor(kLink, "{torque_constant_nm_a: 0.07, resistance_ohm: -0.4}"),
+                     "joints[0].motor.resistance_ohm", 9, "must not be negative");
+  expect_input_error(with_link_and_motor(kLink, "{torque_constant: 0.07}"), "joints[0].motor.torque_constant", 9, "allowed:");
+}
+
+TEST(RobotYaml, ZeroGearRatioIsRejected) {
+  std::string y = aubo_yaml();
+  y.replace(y.find("gear_ratio: 121"), 15, "gear_ratio: 0");
+  expect_input_error(y, "joints[0].gear_ratio", 7, "must be positive");
+}
+
+TEST(RobotYaml, NegativeIdlePowerOrPayloadIsRejected) {
+  expect_input_error(aubo_yaml() + "idle_power_w: -5\n", "idle_power_w", 8, "must not be negative");
+  expect_input_error(aubo_yaml() + "payload_kg: -0.1\n", "payload_kg", 8, "must not be negative");
+}
+
 }  // namespace
 }  // namespace pickopt

@@ -69,6 +69,64 @@ const char* const kPlanarArm = R"(<?xml version="1.0"?>
 </robot>
 )";
 
+// base -j1 (z)-> l1 -j2 (z, x 1)-> l2 -fixed (x 0.3)-> tool0; a camera fixed to l1 off the chain (z 0.2, roll 90 deg).
+const char* const kInertialArm = R"(<?xml version="1.0"?>
+<robot name="inertial2">
+  <link name="base"><inertial><mass value="9"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="l1"><inertial><origin xyz="0.1 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial></link>
+  <link name="cam"><inertial><origin xyz="0.05 0 0"/><mass value="1"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.003"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.4 0 0"/><mass value="3"/>
+    <inertia ixx="0.004" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.006"/></inertial></link>
+  <link name="tool0"><inertial><origin xyz="0 0 0.1"/><mass value="0.5"/>
+    <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0001" iyz="0" izz="0.0001"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+  <joint name="cam_mount" type="fixed"><parent link="l1"/><child link="cam"/><origin xyz="0 0 0.2" rpy="1.5707963267948966 0 0"/></joint>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/><axis xyz="0 0 1"/><origin xyz="1 0 0"/></joint>
+  <joint name="flange" type="fixed"><parent link="l2"/><child link="tool0"/><origin xyz="0.3 0 0"/></joint>
+</robot>
+)";
+
+Eigen::Matrix3d parallel_axis(double m, const Eigen::Vector3d& d) {
+  return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+}
+
+TEST(UrdfChain, InertialsOfFixedLinksAreLumpedIntoTheMovingLinkInItsChainFrame) {
+  const TempUrdf f(kInertialArm);
+  const RobotModel r = load_urdf_chain(f.path(), "base", "tool0");
+  ASSERT_EQ(r.dof(), 2u);
+  // Joint 1: l1 (2 kg at x 0.1) + the camera (1 kg; roll 90 deg turns its diag(1, 2, 3) g m^2 into diag(1, 3, 2)).
+  const LinkInertial& a = r.joints[0].link;
+  EXPECT_TRUE(a.known);
+  EXPECT_DOUBLE_EQ(a.mass_kg, 3);
+  const Eigen::Vector3d c1(0.1, 0, 0), cc(0.05, 0, 0.2), com = (2 * c1 + cc) / 3;
+  EXPECT_LT((a.com_m - com).norm(), 1e-15);
+  const Eigen::Matrix3d ia = Eigen::Vector3d(0.01, 0.02, 0.03).asDiagonal(), ic = Eigen::Vector3d(0.001, 0.003, 0.002).asDiagonal();
+  const Eigen::Matrix3d expected_a = ia + parallel_axis(2, c1 - com) + ic + parallel_axis(1, cc - com);
+  EXPECT_LT((a.inertia_kg_m2 - expected_a).cwiseAbs().maxCoeff(), 1e-15);
+  // Joint 2: the chain frame is tool0's (post = x 0.3), so l2's centre of mass is at x 0.4 - 0.3.
+  const LinkInertial& b = r.joints[1].link;
+  EXPECT_DOUBLE_EQ(b.mass_kg, 3.5);
+  const Eigen::Vector3d c2(0.1, 0, 0), ct(0, 0, 0.1), com_b = (3 * c2 + 0.5 * ct) / 3.5;
+  EXPECT_LT((b.com_m - com_b).norm(), 1e-15);
+  const Eigen::Matrix3d expected_b = Eigen::Matrix3d(Eigen::Vector3d(0.004, 0.005, 0.006).asDiagonal()) + parallel_axis(3, c2 - com_b) +
+                                     0.0001 * Eigen::Matrix3d::Identity() + parallel_axis(0.5, ct - com_b);
+  EXPECT_LT((b.inertia_kg_m2 - expected_b).cwiseAbs().maxCoeff(), 1e-15);
+  // Without <inertial> tags nothing is known.
+  const TempUrdf g(kPlanarArm);
+  for (const JointSpec& j : load_urdf_chain(g.path(), "world", "tool0").joints) EXPECT_FALSE(j.link.known) << j.name;
+}
+
+TEST(UrdfChain, AuboInertialsAreTheUrdfsInTheirLinkFrames) {
+  PICKOPT_REQUIRE_DATA(urdf, "robots/aubo_i5.urdf");
+  const RobotModel u = load_urdf_chain(urdf, "aubo_base", "wrist3_Link");
+  EXPECT_DOUBLE_EQ(u.joints[1].link.mass_kg, 10.836261);
+  EXPECT_LT((u.joints[1].link.com_m - Eigen::Vector3d(0.2040, 0, 0.006603)).norm(), 1e-15);
+  EXPECT_DOUBLE_EQ(u.joints[1].link.inertia_kg_m2(1, 1), 0.432805);
+  EXPECT_DOUBLE_EQ(u.joints[5].link.mass_kg, 0.1978);
+}
+
 TEST(UrdfChain, AuboFkEqualsTheDhModelFor1000RandomConfigurations) {
   PICKOPT_REQUIRE_DATA(urdf, "robots/aubo_i5.urdf");
   const RobotModel u = load_urdf_chain(urdf, "aubo_base", "wrist3_Link");

@@ -28,6 +28,27 @@ struct RotorSpec {
   double life_h = 0;
 };
 
+/// Mass properties of the link joint i moves (with every link fixed to it), expressed in chain frame i: the frame
+/// F_i = F_{i-1} * pre_i * Rot(axis_i, q_i + offset_i) * post_i of RobotModel::chain, i.e. fk_all()[i]
+/// (for a modified D-H table the D-H frame i, for a URDF chain the child link's frame of joint i, the last one
+/// moved by the trailing fixed joints). Robot YAML key joints[i].link; URDF <inertial>.
+struct LinkInertial {
+  double mass_kg = 0;
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();             ///< centre of mass in frame i
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();     ///< about the centre of mass, axes of frame i
+  bool known = false;                                          ///< false: the description gives no inertial
+};
+
+/// Drive of a joint (motor + reducer) for the electrical energy model; every field 0 = unknown / none.
+/// Robot YAML key joints[i].motor.
+struct MotorSpec {
+  double torque_constant_nm_a = 0;     ///< K, motor side (output torque = gear_ratio * K * current)
+  double winding_resistance_ohm = 0;   ///< R (copper loss R i^2)
+  double rotor_inertia_kg_m2 = 0;      ///< J_m, motor side; reflected to the output as gear_ratio^2 * J_m
+  double coulomb_friction_nm = 0;      ///< output side, tau_c sign(qd)
+  double viscous_friction_nm_s = 0;    ///< output side, b qd
+};
+
 struct JointSpec {
   std::string name;
   double lower_rad = -M_PI;
@@ -38,6 +59,8 @@ struct JointSpec {
   double rated_power_w = 0;
   double gear_ratio = 1;
   RotorSpec rotor;
+  LinkInertial link;                  ///< the link this joint moves, in chain frame i (see LinkInertial)
+  MotorSpec motor;
 };
 
 /// One revolute joint of a general chain: pre * Rot(axis, q + offset) * post.
@@ -63,6 +86,8 @@ struct RobotModel {
   /// weight_reference_power_w. energy::rated_power_weights can also normalise by the sum (a named option).
   double weight_reference_power_w = 1000;
   bool analytic_ik = false;           ///< true when the AUBO/UR-family closed form applies
+  double idle_power_w = 0;            ///< P0: electronics power while the arm is on (YAML idle_power_w)
+  double payload_kg = 0;              ///< point mass at the tool point (gripper + fruit; YAML payload_kg)
 
   std::size_t dof() const { return chain.size(); }
   /// Sum of link lengths and offsets, L = sum(a_i + d_i) (Ma et al. 2023, eq. 1).

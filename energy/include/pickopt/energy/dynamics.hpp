@@ -1,0 +1,45 @@
+#pragma once
+// Rigid-body inverse dynamics of a RobotModel (issue 11): KDL's recursive Newton-Euler on the links' inertials
+// (JointSpec::link, chain frame i), the payload as a point mass at the tool point, the drives' reflected rotor
+// inertia and friction (JointSpec::motor). Torques are output side (after the reducer), Nm.
+#include <memory>
+
+#include "pickopt/core/robot.hpp"
+
+namespace pickopt::energy {
+
+struct DynamicsOptions {
+  double gravity_m_s2 = 9.81;  ///< along -z of the world frame; RobotModel::base rotates it into the chain
+  bool payload = true;         ///< RobotModel::payload_kg as a point mass at the tool point
+  bool rotor_inertia = true;   ///< + gear_ratio^2 J_m qdd
+  bool friction = true;        ///< + coulomb sign(qd) + viscous qd
+};
+
+/// The KDL chain and solver of one robot, built once; torques() allocates nothing. Keeps a copy of the drive data
+/// and options, not a reference to the robot. Not thread-safe (the solver holds scratch space): one per thread.
+class Dynamics {
+ public:
+  /// InputError at {robot.source, 0, "joints[i].link"} naming the joint when a link's inertial is unknown
+  /// (known == false), or when robot.joints and robot.chain differ in size or a gear ratio is not positive.
+  Dynamics(const RobotModel& robot, const DynamicsOptions& options = {});
+  ~Dynamics();
+  Dynamics(Dynamics&&) noexcept;
+  Dynamics& operator=(Dynamics&&) noexcept;
+
+  std::size_t dof() const;
+  const DynamicsOptions& options() const;
+  /// Output-side joint torques tau = M(q) qdd + C(q, qd) qd + g(q) [+ rotor + friction] (Nm); sizes must be dof().
+  JointVector torques(const JointVector& q, const JointVector& qd, const JointVector& qdd) const;
+  /// Static torques g(q) (+ payload), no rotor inertia or friction (qd = qdd = 0).
+  JointVector gravity_torques(const JointVector& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One-off convenience: builds a Dynamics and evaluates it (use a Dynamics object in loops).
+JointVector inverse_dynamics(const RobotModel& robot, const JointVector& q, const JointVector& qd,
+                             const JointVector& qdd, const DynamicsOptions& options = {});
+
+}  // namespace pickopt::energy

@@ -1,0 +1,176 @@
+#include "pickopt/energy/dynamics.hpp"
+
+#include <kdl/chain.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/rigidbodyinertia.hpp>
+#include <kdl/rotationalinertia.hpp>
+#include <kdl/segment.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pickopt/core/errors.hpp"
+
+namespace pickopt::energy {
+namespace {
+
+KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  const Eigen::Vector3d& p = t.translation();
+  return KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+                    KDL::Vector(p.x(), p.y(), p.z()));
+}
+
+struct Body {
+  double mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the com
+};
+
+// Body given in frame A, expressed in frame B, where a_in_b is the pose of A in B.
+Body transformed(const Body& b, const Eigen::Isometry3d& a_in_b) {
+  return {b.mass, a_in_b * b.com, a_in_b.linear() * b.inertia * a_in_b.linear().transpose()};
+}
+
+Eigen::Matrix3d shift(double m, const Eigen::Vector3d& d) {  // parallel-axis term m (|d|^2 E - d d^T)
+  return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+}
+
+Body combined(const Body& a, const Body& b) {
+  Body c;
+  c.mass = a.mass + b.mass;
+  if (c.mass <= 0) return c;
+  c.com = (a.mass * a.com + b.mass * b.com) / c.mass;
+  c.inertia = a.inertia + shift(a.mass, a.com - c.com) + b.inertia + shift(b.mass, b.com - c.com);
+  return c;
+}
+
+KDL::RigidBodyInertia to_kdl(const Body& b) {
+  const Eigen::Matrix3d& i = b.inertia;
+  return KDL::RigidBodyInertia(b.mass, KDL::Vector(b.com.x(), b.com.y(), b.com.z()),
+                               KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
+}
+
+void check_size(std::size_t dof, const JointVector& v, const char* key) {
+  if (static_cast<std::size_t>(v.size()) != dof)
+    throw InputError({"", 0, key}, std::to_string(v.size()) + " values", "joint vector size differs from the robot's joint count",
+                     "exactly " + std::to_string(dof) + " values");
+}
+
+}  // namespace
+
+struct Dynamics::Impl {
+  DynamicsOptions options;
+  KDL::Chain chain;
+  std::unique_ptr<KDL::ChainIdSolver_RNE> solver;
+  std::vector<double> reflected_rotor_kg_m2, coulomb_nm, viscous_nm_s;
+  // Scratch, sized once: torques() allocates nothing.
+  mutable KDL::JntArray q, qd, qdd, tau;
+  mutable KDL::Wrenches external;
+};
+
+Dynamics::Dynamics(const RobotModel& robot, const DynamicsOptions& options) : impl_(std::make_unique<Impl>()) {
+  const std::string source = robot.source.empty() ? robot.name : robot.source;
+  const std::size_t n = robot.dof();
+  if (n == 0) throw InputError({source, 0, "joints"}, "0 joints", "the robot has no joints", "at least one revolute joint");
+  if (robot.joints.size() != n)
+    throw InputError({source, 0, "joints"}, std::to_string(robot.joints.size()) + " joints",
+                     "joint specification count differs from the chain", "exactly " + std::to_string(n));
+  if (!(std::isfinite(options.gravity_m_s2) && options.gravity_m_s2 >= 0))
+    throw InputError({"option", 0, "gravity_m_s2"}, std::to_string(options.gravity_m_s2), "gravity out of range", ">= 0 m/s^2");
+  Impl& m = *impl_;
+  m.options = options;
+  // Segment 0 (fixed) carries pre_1; segment i rotates about axis_i at its root, its tip is chain frame i moved on by
+  // pre_{i+1}, so the links' inertials (chain frame i) are re-expressed in that tip frame.
+  m.chain.addSegment(KDL::Segment("base", KDL::Joint(KDL::Joint::Fixed), to_kdl(robot.chain.front().pre)));
+  for (std::size_t i = 0; i < n; ++i) {
+    const JointSpec& js = robot.joints[i];
+    const ChainJoint& cj = robot.chain[i];
+    const std::string key = "joints[" + std::to_string(i) + "]";
+    if (!js.link.known)
+      throw InputError({source, 0, key + ".link"}, "no inertial",
+                       "the dynamics model needs the mass properties of the link that joint '" + js.name + "' moves",
+                       "a " + key + ".link entry {mass_kg, com_m, inertia_kg_m2} in the robot YAML, or an <inertial> in the URDF");
+    if (!(std::isfinite(js.gear_ratio) && js.gear_ratio > 0))
+      throw InputError({source, 0, key + ".gear_ratio"}, std::to_string(js.gear_ratio), "gear ratio of joint '" + js.name + "' must be positive",
+                       "> 0");
+    Body body{js.link.mass_kg, js.link.com_m, js.link.inertia_kg_m2};
+    if (i + 1 == n && options.payload && robot.payload_kg > 0)
+      body = combined(body, Body{robot.payload_kg, robot.tool.translation(), Eigen::Matrix3d::Zero()});
+    const Eigen::Isometry3d next_pre = i + 1 < n ? robot.chain[i + 1].pre : Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+    offset.linear() = Eigen::AngleAxisd(cj.offset_rad, cj.axis.normalized()).toRotationMatrix();
+    const Eigen::Vector3d a = cj.axis.normalized();
+    m.chain.addSegment(KDL::Segment(js.name, KDL::Joint(js.name, KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
+                                    to_kdl(offset * cj.post * next_pre), to_kdl(transformed(body, next_pre.inverse()))));
+    const double g = js.gear_ratio;
+    m.reflected_rotor_kg_m2.push_back(g * g * js.motor.rotor_inertia_kg_m2);
+    m.coulomb_nm.push_back(js.motor.coulomb_friction_nm);
+    m.viscous_nm_s.push_back(js.motor.viscous_friction_nm_s);
+  }
+  const Eigen::Vector3d gravity = robot.base.linear().transpose() * Eigen::Vector3d(0, 0, -options.gravity_m_s2);
+  m.solver = std::make_unique<KDL::ChainIdSolver_RNE>(m.chain, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));
+  const auto nj = static_cast<unsigned>(n);
+  m.q = KDL::JntArray(nj);
+  m.qd = KDL::JntArray(nj);
+  m.qdd = KDL::JntArray(nj);
+  m.tau = KDL::JntArray(nj);
+  m.external.assign(m.chain.getNrOfSegments(), KDL::Wrench::Zero());
+}
+
+Dynamics::~Dynamics() = default;
+Dynamics::Dynamics(Dynamics&&) noexcept = default;
+Dynamics& Dynamics::operator=(Dynamics&&) noexcept = default;
+
+std::size_t Dynamics::dof() const { return impl_->chain.getNrOfJoints(); }
+const DynamicsOptions& Dynamics::options() const { return impl_->options; }
+
+JointVector Dynamics::torques(const JointVector& q, const JointVector& qd, const JointVector& qdd) const {
+  const Impl& m = *impl_;
+  const std::size_t n = dof();
+  check_size(n, q, "q");
+  check_size(n, qd, "qd");
+  check_size(n, qdd, "qdd");
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    m.q(static_cast<unsigned>(i)) = q[k];
+    m.qd(static_cast<unsigned>(i)) = qd[k];
+    m.qdd(static_cast<unsigned>(i)) = qdd[k];
+  }
+  if (m.solver->CartToJnt(m.q, m.qd, m.qdd, m.external, m.tau) < 0)
+    throw std::runtime_error("KDL recursive Newton-Euler failed: " + std::string(m.solver->strError(m.solver->getError())));
+  JointVector tau(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    double t = m.tau(static_cast<unsigned>(i));
+    if (m.options.rotor_inertia) t += m.reflected_rotor_kg_m2[i] * qdd[k];  // gear_ratio^2 J_m qdd
+    if (m.options.friction) t += m.coulomb_nm[i] * ((qd[k] > 0) - (qd[k] < 0)) + m.viscous_nm_s[i] * qd[k];
+    tau[k] = t;
+  }
+  return tau;
+}
+
+JointVector Dynamics::gravity_torques(const JointVector& q) const {
+  const Impl& m = *impl_;
+  check_size(dof(), q, "q");
+  for (std::size_t i = 0; i < dof(); ++i) {
+    m.q(static_cast<unsigned>(i)) = q[static_cast<Eigen::Index>(i)];
+    m.qd(static_cast<unsigned>(i)) = 0;
+    m.qdd(static_cast<unsigned>(i)) = 0;
+  }
+  if (m.solver->CartToJnt(m.q, m.qd, m.qdd, m.external, m.tau) < 0)
+    throw std::runtime_error("KDL recursive Newton-Euler failed");
+  JointVector tau(q.size());
+  for (std::size_t i = 0; i < dof(); ++i) tau[static_cast<Eigen::Index>(i)] = m.tau(static_cast<unsigned>(i));
+  return tau;
+}
+
+JointVector inverse_dynamics(const RobotModel& robot, const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                             const DynamicsOptions& options) {
+  return Dynamics(robot, options).torques(q, qd, qdd);
+}
+
+}  // namespace pickopt::energy
