@@ -54,6 +54,12 @@ KDL::RigidBodyInertia to_kdl(const Body& b) {
                                KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
 }
 
+// A revolute joint about `axis` through the segment's root. RotAxis rather than RotZ for the D-H axes: KDL's RotAxis
+// caches its pose for the last q, so the RNE's two pose evaluations per segment share one sincos.
+KDL::Joint kdl_joint(const std::string& name, const Eigen::Vector3d& axis) {
+  return KDL::Joint(name, KDL::Vector::Zero(), KDL::Vector(axis.x(), axis.y(), axis.z()), KDL::Joint::RotAxis);
+}
+
 void check_size(std::size_t dof, const JointVector& v, const char* key) {
   if (static_cast<std::size_t>(v.size()) != dof)
     throw InputError({"", 0, key}, std::to_string(v.size()) + " values", "joint vector size differs from the robot's joint count",
@@ -83,9 +89,9 @@ Dynamics::Dynamics(const RobotModel& robot, const DynamicsOptions& options) : im
     throw InputError({"option", 0, "gravity_m_s2"}, std::to_string(options.gravity_m_s2), "gravity out of range", ">= 0 m/s^2");
   Impl& m = *impl_;
   m.options = options;
-  // Segment 0 (fixed) carries pre_1; segment i rotates about axis_i at its root, its tip is chain frame i moved on by
+  // The KDL chain's root is the fixed frame base * pre_1 (no fixed segment: one segment per joint, and gravity is
+  // expressed in that frame); segment i rotates about axis_i at its root and its tip is chain frame i moved on by
   // pre_{i+1}, so the links' inertials (chain frame i) are re-expressed in that tip frame.
-  m.chain.addSegment(KDL::Segment("base", KDL::Joint(KDL::Joint::Fixed), to_kdl(robot.chain.front().pre)));
   for (std::size_t i = 0; i < n; ++i) {
     const JointSpec& js = robot.joints[i];
     const ChainJoint& cj = robot.chain[i];
@@ -104,14 +110,15 @@ Dynamics::Dynamics(const RobotModel& robot, const DynamicsOptions& options) : im
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
     offset.linear() = Eigen::AngleAxisd(cj.offset_rad, cj.axis.normalized()).toRotationMatrix();
     const Eigen::Vector3d a = cj.axis.normalized();
-    m.chain.addSegment(KDL::Segment(js.name, KDL::Joint(js.name, KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
-                                    to_kdl(offset * cj.post * next_pre), to_kdl(transformed(body, next_pre.inverse()))));
+    m.chain.addSegment(KDL::Segment(js.name, kdl_joint(js.name, a), to_kdl(offset * cj.post * next_pre),
+                                    to_kdl(transformed(body, next_pre.inverse()))));
     const double g = js.gear_ratio;
     m.reflected_rotor_kg_m2.push_back(g * g * js.motor.rotor_inertia_kg_m2);
     m.coulomb_nm.push_back(js.motor.coulomb_friction_nm);
     m.viscous_nm_s.push_back(js.motor.viscous_friction_nm_s);
   }
-  const Eigen::Vector3d gravity = robot.base.linear().transpose() * Eigen::Vector3d(0, 0, -options.gravity_m_s2);
+  const Eigen::Matrix3d root = robot.base.linear() * robot.chain.front().pre.linear();
+  const Eigen::Vector3d gravity = root.transpose() * Eigen::Vector3d(0, 0, -options.gravity_m_s2);
   m.solver = std::make_unique<KDL::ChainIdSolver_RNE>(m.chain, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));
   const auto nj = static_cast<unsigned>(n);
   m.q = KDL::JntArray(nj);

@@ -51,6 +51,25 @@ void check_vector(const RobotModel& robot, const JointVector& q, const std::stri
                        "a finite angle in rad");
 }
 
+bool limits_ok(const JointSpec& js, MotionProfile profile) {
+  return positive_finite(js.max_velocity_rad_s) && positive_finite(js.max_acceleration_rad_s2) &&
+         (profile != MotionProfile::SCurve || positive_finite(js.max_jerk_rad_s3));
+}
+
+// segment_time's limit checks with their messages (InputError at joints[i].<limit>); called when limits_ok fails.
+void check_joint_limits(const RobotModel& robot, std::size_t i, MotionProfile profile) {
+  const JointSpec& js = robot.joints[i];
+  const std::string path = "joints[" + std::to_string(i) + "].";
+  const std::string joint = "joint '" + js.name + "' ";
+  check_limit(js.max_velocity_rad_s, {robot.source, 0, path + "max_velocity_rad_s"}, joint + "velocity limit", "rad/s",
+              profile);
+  check_limit(js.max_acceleration_rad_s2, {robot.source, 0, path + "max_acceleration_rad_s2"},
+              joint + "acceleration limit", "rad/s^2", profile);
+  if (profile == MotionProfile::SCurve)
+    check_limit(js.max_jerk_rad_s3, {robot.source, 0, path + "max_jerk_rad_s3"},
+                joint + "jerk limit (0 = unknown)", "rad/s^3", profile);
+}
+
 }  // namespace
 
 double joint_move_time(double distance_rad, double v_max_rad_s, double a_max_rad_s2, double j_max_rad_s3,
@@ -86,15 +105,7 @@ SegmentTime segment_time(const RobotModel& robot, const JointVector& from, const
   SegmentTime out;
   for (std::size_t i = 0; i < robot.dof(); ++i) {
     const JointSpec& js = robot.joints[i];
-    const std::string path = "joints[" + std::to_string(i) + "].";
-    const std::string joint = "joint '" + js.name + "' ";
-    check_limit(js.max_velocity_rad_s, {robot.source, 0, path + "max_velocity_rad_s"}, joint + "velocity limit", "rad/s",
-                opt.profile);
-    check_limit(js.max_acceleration_rad_s2, {robot.source, 0, path + "max_acceleration_rad_s2"},
-                joint + "acceleration limit", "rad/s^2", opt.profile);
-    if (opt.profile == MotionProfile::SCurve)
-      check_limit(js.max_jerk_rad_s3, {robot.source, 0, path + "max_jerk_rad_s3"},
-                  joint + "jerk limit (0 = unknown)", "rad/s^3", opt.profile);
+    if (!limits_ok(js, opt.profile)) check_joint_limits(robot, i, opt.profile);  // builds the messages only on failure
     const auto k = static_cast<Eigen::Index>(i);
     const double t = joint_move_time(to[k] - from[k], js.max_velocity_rad_s * opt.speed_scale,
                                      js.max_acceleration_rad_s2, js.max_jerk_rad_s3, opt.profile);
