@@ -45,6 +45,18 @@ std::vector<CostModelInfo> make_models() {
                    return energy::segment_time(*robot, a, b, kind == solvers::Segment::Pick ? pick : approach).time_s;
                  };
                }});
+  // electrical energy from rigid-body dynamics (energy/energy_model.hpp), the dwell held at the pick configuration
+  m.push_back({"energy", "electrical energy from rigid-body dynamics (KDL) along each synchronised move, plus the dwell held at the pick (needs a robot with inertials)", "J",
+               nullptr, [](const JointCostContext& c) -> solvers::SegmentCost {
+                 // one model per plan: the model keeps scratch space (not thread-safe), a plan is built on one thread
+                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot);
+                 const energy::MotionOptions approach = c.approach, pick = c.pick;
+                 const double dwell = c.dwell_s;
+                 return [model, approach, pick, dwell](const JointVector& a, const JointVector& b, solvers::Segment kind) {
+                   if (kind != solvers::Segment::Pick) return model->move(a, b, approach).energy_j;
+                   return model->move(a, b, pick).energy_j + (dwell > 0 ? model->hold(b, dwell).energy_j : 0.0);
+                 };
+               }});
   return m;
 }
 

@@ -41,18 +41,35 @@ struct Segmenter {
 PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const solvers::JointPlanProblem& p, const solvers::JointPlan& plan,
                      const Segmenter& seg) {
   PlanTotals t;
+  std::unique_ptr<energy::EnergyModel> model;  // the energy totals, when the robot description allows them
+  try {
+    model = energy::make_energy_model("dynamics", scene.robot);
+    t.has_energy = true;
+  } catch (const InputError& e) {
+    t.energy_note = std::string("no energy: ") + e.what();
+  }
   JointVector at = scene.initial;
+  double fruit_j = 0;
   auto add = [&](const JointVector& to, solvers::Segment kind) {
     t.distance_m += seg.distance(at, to);
     t.weighted_joint_cost_rad += weighted_joint_distance(at, to, seg.weights);
     t.motion_time_s += seg.time(at, to, kind);
+    if (model) {
+      fruit_j += model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach).energy_j;
+      if (kind == solvers::Segment::Pick && scene.dwell_s > 0) fruit_j += model->hold(to, scene.dwell_s).energy_j;
+    }
     at = to;
   };
   for (const auto& v : plan.visits) {
     const PickCycle& c = cycles.cycles[v.cycle];
+    fruit_j = 0;
     add(c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)], solvers::Segment::Approach);
     add(c.pick.branches[static_cast<std::size_t>(v.pick_branch)], solvers::Segment::Pick);
     if (!cycles.drop_offs.empty()) add(p.state_config(v.exit_state), solvers::Segment::DropOff);
+    if (model) {
+      t.fruit_energy_wh.push_back(fruit_j / 3600.0);
+      t.energy_wh += fruit_j / 3600.0;
+    }
   }
   t.weighted_joint_cost_deg = t.weighted_joint_cost_rad * kDeg;
   t.dwell_s = scene.dwell_s * static_cast<double>(plan.visits.size());
@@ -128,7 +145,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   }
   const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
                       energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
-  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick};
+  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s};
   auto problem =
       std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, joint_cost_model(q.objective, q.objective_where).joints(context));
   if (q.method == "multi-weight") {
@@ -203,6 +220,7 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
            {"cost", v.cost}};
     if (scene.fruits[c.fruit].mass_g > 0) f["mass_g"] = scene.fruits[c.fruit].mass_g;
     if (!scene.drop_offs.empty()) f["drop_off"] = scene.drop_offs[c.drop_off].name;
+    if (o.totals.has_energy) f["energy_wh"] = o.totals.fruit_energy_wh.at(fruits.size());
     fruits.push_back(f);
   }
   json unreachable = json::array();
@@ -230,6 +248,12 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
          {"termination", o.termination}};
   if (std::isfinite(o.lower_bound)) j["lower_bound"] = o.lower_bound;
   if (!o.message.empty()) j["message"] = o.message;
+  if (o.totals.has_energy) {
+    j["totals"]["energy_wh"] = o.totals.energy_wh;
+    j["totals"]["energy_model"] = "dynamics: rigid-body inverse dynamics (KDL), copper loss, idle power, shared-bus regeneration";
+  } else {
+    j["totals"]["energy_model"] = o.totals.energy_note;
+  }
   json wear = json::array();
   for (const auto& w : o.wear)
     wear.push_back({{"name", w.name},

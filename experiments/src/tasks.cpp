@@ -706,7 +706,7 @@ class PlanTask final : public Task {
   std::string method_key() const override { return "method"; }
   std::string method_kind() const override { return "plan method"; }
   std::vector<std::string> headline_metrics() const override {
-    return {"objective_value", "weighted_joint_cost", "motion_time_s", "task_time_s", "runtime_s"};
+    return {"objective_value", "weighted_joint_cost", "motion_time_s", "task_time_s", "energy_wh", "runtime_s"};
   }
   std::vector<MethodInfo> methods() const override { return plan_method_infos(); }
   void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
@@ -815,6 +815,7 @@ class PlanTask final : public Task {
              {"order", order}};
     if (std::isfinite(o.lower_bound)) row["lower_bound"] = o.lower_bound;
     if (!o.message.empty()) row["message"] = o.message;
+    if (o.totals.has_energy) row["energy_wh"] = o.totals.energy_wh;
     for (std::size_t i = 0; i < o.wear.size(); ++i) {  // Ma Table 9 in percent, per joint J1..Jn
       row[fmt::format("wear.J{}.outer_loss_pct", i + 1)] = 100 * o.wear[i].outer_loss_ratio;
       row[fmt::format("wear.J{}.inner_loss_pct", i + 1)] = 100 * o.wear[i].inner_loss_ratio;

@@ -127,7 +127,7 @@ TEST_F(CliPlan, BadInputIsAClearError) {
   };
   const std::vector<Case> cases{
       {{"--solver", "multi-wieght"}, 2, {"'--solver'", "unknown plan method", "did you mean 'multi-weight'"}},
-      {{"--objective", "energy"}, 2, {"'--objective'", "unknown objective", "distance-2d, distance-3d, joint-weighted, time"}},
+      {{"--objective", "enrgy"}, 2, {"'--objective'", "unknown objective", "distance-2d, distance-3d, joint-weighted, time, energy"}},
       {{"--k", "0"}, 2, {"'--k'"}},
       {{"--k", "-3"}, 2, {"'--k'"}},
       {{"--drop-off", "2,2,2"}, 3, {"drop-off", "(2, 2, 2) m", "out of reach"}},

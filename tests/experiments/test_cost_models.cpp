@@ -12,6 +12,7 @@
 
 #include "pickopt/core/ik.hpp"
 #include "pickopt/core/robot_io.hpp"
+#include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/experiments/cost_models.hpp"
 #include "pickopt_test.hpp"
@@ -40,7 +41,7 @@ TEST(CostModels, EveryModelHasANameUnitAndAtLeastOneSpace) {
     EXPECT_TRUE(m.fruits || m.joints) << m.name;
   }
   EXPECT_EQ(cost_model_names(true, false), (std::vector<std::string>{"distance-2d", "distance-3d"}));
-  EXPECT_EQ(cost_model_names(false, true), (std::vector<std::string>{"distance-2d", "distance-3d", "joint-weighted", "time"}));
+  EXPECT_EQ(cost_model_names(false, true), (std::vector<std::string>{"distance-2d", "distance-3d", "joint-weighted", "time", "energy"}));
 }
 
 TEST(CostModels, FruitDistancesAreHandComputed) {
@@ -74,6 +75,13 @@ TEST(CostModels, JointSegmentCostsAreHandComputed) {
   EXPECT_NEAR(time(a, b, Segment::Approach), energy::segment_time(robot, a, b, c.approach).time_s, 1e-12);
   EXPECT_NEAR(time(a, b, Segment::Pick), energy::segment_time(robot, a, b, c.pick).time_s, 1e-12);
   EXPECT_GT(time(a, b, Segment::Pick), time(a, b, Segment::Approach));  // V2 = V1 / k
+  // energy: the dynamics model's move energy; the pick segment adds the dwell held at its end
+  c.dwell_s = 4;
+  const auto energy = joint_cost_model("energy", {}).joints(c);
+  const energy::DynamicsEnergyModel model(robot);
+  EXPECT_NEAR(energy(a, b, Segment::Approach), model.move(a, b, c.approach).energy_j, 1e-9);
+  EXPECT_NEAR(energy(a, b, Segment::Pick), model.move(a, b, c.pick).energy_j + model.hold(b, 4).energy_j, 1e-9);
+  EXPECT_NE(energy(a, b, Segment::DropOff), energy(b, a, Segment::DropOff));  // gravity: asymmetric
 }
 
 TEST(CostModels, NamesInTheWrongSpaceOrMisspeltAreInputErrors) {
@@ -134,6 +142,25 @@ TEST_F(CostModelsCli, PlanUnderATravelObjectiveCostsTheToolTravel) {
   EXPECT_TRUE(j["proven_optimal"].get<bool>());
   // the objective is the tool travel the totals report, plus the 1e-9 tie-break per weighted radian
   EXPECT_NEAR(j["objective_value"].get<double>(), j["totals"]["distance_m"].get<double>(), 1e-6);
+}
+
+TEST_F(CostModelsCli, AnEnergyPlanReportsItsEnergyPerFruitAndBeatsTheOthersOnIt) {
+  auto plan = [&](const std::string& solver, const std::string& objective) {
+    const auto r = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits_, "--solver", solver, "--objective", objective,
+                                      "--dwell", "2", "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json::object();
+  };
+  const json e = plan("exact", "energy");
+  ASSERT_TRUE(e["totals"].contains("energy_wh")) << e.dump();
+  double sum = 0;
+  for (const auto& f : e["fruits"]) sum += f["energy_wh"].get<double>();
+  EXPECT_NEAR(sum, e["totals"]["energy_wh"].get<double>(), 1e-12);
+  EXPECT_NEAR(e["objective_value"].get<double>(), 3600 * e["totals"]["energy_wh"].get<double>(), 1e-6);  // J
+  EXPECT_TRUE(e["proven_optimal"].get<bool>());
+  for (const char* other : {"joint-weighted", "time", "distance-3d"})
+    EXPECT_LE(e["totals"]["energy_wh"].get<double>(), plan("exact", other)["totals"]["energy_wh"].get<double>() + 1e-12) << other;
+  EXPECT_LE(e["totals"]["energy_wh"].get<double>(), plan("multi-weight", "energy")["totals"]["energy_wh"].get<double>() + 1e-12);
 }
 
 TEST_F(CostModelsCli, ObjectivesListsEveryModelWithItsSpaces) {

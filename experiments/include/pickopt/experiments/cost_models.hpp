@@ -18,6 +18,7 @@
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/robot.hpp"
 #include "pickopt/core/sequencing.hpp"
+#include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/motion_time.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 
@@ -28,10 +29,11 @@ struct JointCostContext {
   const RobotModel* robot = nullptr;
   Eigen::VectorXd weights;                ///< energy::rated_power_weights (Ma Table 3)
   energy::MotionOptions approach, pick;   ///< approach and drop-off segments at V1, the pick segment at V1 / k
+  double dwell_s = 0;                     ///< the end-effector's time at each fruit (held at the pick configuration)
 };
 
 struct CostModelInfo {
-  std::string name;     ///< what users type: distance-2d, distance-3d, joint-weighted, time
+  std::string name;     ///< what users type: distance-2d, distance-3d, joint-weighted, time, energy
   std::string summary;  ///< one line for listings
   std::string unit;     ///< of the cost: "m", "weighted rad", "s"
   /// Fruit space: the cost matrix between fruit points (empty: joint space only).

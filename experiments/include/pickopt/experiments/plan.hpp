@@ -60,6 +60,10 @@ struct PlanTotals {
   double motion_time_s = 0;              ///< sum of synchronised segment times (pick segments at V1 / k)
   double dwell_s = 0;                    ///< scene dwell per fruit x fruits
   double task_time_s = 0;                ///< motion + dwell
+  bool has_energy = false;               ///< the robot has what the dynamics energy model needs (inertials, ...)
+  std::string energy_note;               ///< why not, when not
+  double energy_wh = 0;                  ///< electrical energy of every move and dwell (energy/energy_model.hpp, dynamics)
+  std::vector<double> fruit_energy_wh;   ///< per visit: approach + pick + dwell + drop-off
 };
 
 struct PlanOutcome {
