@@ -123,6 +123,16 @@ TEST(Dynamics, PlanarTwoLinkArmEqualsLagrange) {
   }
 }
 
+TEST(Dynamics, AFirstJointRotatedByItsPreTransformIsTheSamePendulum) {
+  // pre_1 = Rx(90 deg) turns the joint's z axis into -y of the base: the vertical pendulum again, now about RotAxis z.
+  RobotModel r = pendulum(1.1, 0.35, false);
+  r.chain[0].pre.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  r.chain[0].offset_rad = 0.2;  // q + offset is the angle the link turns
+  for (const double q : {-1.0, 0.3, 2.0})
+    EXPECT_NEAR(Dynamics(r).torques(vec({q}), vec({0.5}), vec({1.5}))[0],
+                1.1 * 0.35 * 0.35 * 1.5 + 1.1 * kG * 0.35 * std::cos(q + 0.2), 1e-9);
+}
+
 TEST(Dynamics, BaseRotationTurnsGravity) {
   // The pendulum mounted upside down (base rolled 180 deg about x): the gravity torque changes sign.
   RobotModel r = pendulum(2, 0.5, true);
