@@ -22,8 +22,9 @@ dh:
 # Jerk limits (max_jerk_rad_s3, for the S-curve motion-time model) are ASSUMED (not published):
 # 50 rad/s^3 for the three big joints, 80 rad/s^3 for the wrist.
 # link: the mass properties of AUBO's URDF <inertial> tags (mass, COM, inertia about the COM). AUBO's link frames
-# are the modified D-H frames of this table (checked: at q = 0 every URDF link frame equals D-H chain frame i to
-# 1e-15), so the numbers are copied unchanged; tests/energy check the gravity torques against the URDF chain.
+# coincide with the modified D-H frames of this table (transforming the URDF values by F_i(D-H)^-1 F_i(URDF) at
+# q = 0 left them unchanged), so the numbers are AUBO's; tests/energy/test_dynamics.cpp checks the gravity torques
+# and the full inverse dynamics against the URDF chain (1e-9 Nm).
 # motor: from the URDF's <property ratio motor_constant inertia> tags, whose units AUBO does not document.
 # ASSUMED: motor_constant is the output-side torque constant in Nm/A (8.72 for the 121:1 joints, 7.092 for the
 # 101:1 wrist), so the motor-side K here is motor_constant / ratio (8.72 / 121, 7.092 / 101); `inertia` is the
