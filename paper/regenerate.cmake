@@ -267,7 +267,7 @@ pickopt_step("Ma Tables 4-6 methods (LaTeX)" OUTPUT_FILE ${OUT}/tables/ma2023_me
 run_experiment(ma2023_tables7_8 embedded:ma2023_tables7_8)
 pickopt_step("Ma Tables 7-8 (LaTeX)" OUTPUT_FILE ${OUT}/tables/ma2023_tables7_8.tex
              ARGS report ${OUT}/runs/ma2023_tables7_8 --group-by entry,problem.generate.fruits
-             --metrics weighted_joint_cost,motion_time_s,distance_m --format latex)
+             --metrics energy_wh,weighted_joint_cost,motion_time_s,distance_m --format latex)
 run_experiment(zhang2024_table6 embedded:zhang2024_table6)
 pickopt_step("Zhang Table 6 (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_table6.tex
              ARGS report ${OUT}/runs/zhang2024_table6 --group-by entry,problem.generate.fruits
