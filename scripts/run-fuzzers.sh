@@ -79,6 +79,10 @@ for t in "${targets[@]}"; do
   log=$work/$t.log
   mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
   [ -d "$seeds" ] && cp -R "$seeds"/. "$work/corpus/$t/"
+  # real instances as extra seeds, read from ../shared (never copied into the repository), when they are small enough
+  if [ "$t" = tsplib ] && [ -d "$root/../shared/data/tsplib" ]; then
+    find "$root/../shared/data/tsplib" -name '*.tsp' -size -8k -exec cp {} "$work/corpus/$t/" \;
+  fi
   args=("$work/corpus/$t" -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -rss_limit_mb=2048 -timeout=10 -seed="$seed"
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/")
   [ -f "$dict" ] && args+=(-dict="$dict")

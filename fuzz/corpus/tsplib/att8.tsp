@@ -1,15 +1,14 @@
 NAME : att8
-COMMENT : first 8 of att48 (Padberg/Rinaldi)
+COMMENT : 8 made-up points for the ATT (pseudo-Euclidean) distance; real instances are added from ../shared
 TYPE : TSP
 DIMENSION : 8
 EDGE_WEIGHT_TYPE : ATT
 NODE_COORD_SECTION
-1 6734 1453
-2 2233 10
-3 5530 1424
-4 401 841
-5 3082 1644
-6 7608 4458
-7 7573 3716
-8 7265 1268
-EOF
+1 6000 1500
+2 2200 30
+3 5500 1400
+4 400 800
+5 3100 1600
+6 7600 4400
+7 7500 4900
+8 1800 3400
