@@ -16,14 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::optional<InputError> input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using test::input_error;
 
 const InputError::Where kAt{"command line", 0, "--terms"};
 constexpr double kP0 = 50, kMech = 1.3, kCopper = 2.0, kRotation = 3.0;  // W, J/J, ohm, J/rad

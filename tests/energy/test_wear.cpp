@@ -16,20 +16,14 @@
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/wear.hpp"
+#include "pickopt_test.hpp"
 
 namespace pickopt::energy {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::optional<InputError> input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using test::input_error;
 
 JointVector q6(double a, double b, double c, double d, double e, double f) {
   JointVector q(6);
@@ -93,14 +87,13 @@ TEST(Wear, BadRotorsAreInputErrorsNamingTheJoint) {
   EXPECT_THAT(size->allowed(), HasSubstr("6 joint angles"));
 }
 
-class Ledger : public ::testing::Test {
+class Ledger : public test::TempDirTest {
  protected:
+  Ledger() : TempDirTest("pickopt_ledger") {}
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("pickopt_ledger_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-    path_ = (dir_ / "wear.json").string();
+    TempDirTest::SetUp();
+    path_ = path("wear.json");
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   LedgerTask task(double joint1_deg, double seconds) const {
     const double d = M_PI / 180;
     LedgerTask t;
@@ -111,7 +104,6 @@ class Ledger : public ::testing::Test {
     return t;
   }
   RobotModel robot_ = load_robot("aubo_i5");
-  std::filesystem::path dir_;
   std::string path_;
 };
 

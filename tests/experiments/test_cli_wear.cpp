@@ -19,16 +19,14 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 using test::run_pickopt;
 
-class CliWear : public ::testing::Test {
+class CliWear : public test::TempDirTest {
  protected:
+  CliWear() : TempDirTest("pickopt_wear") {}
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("pickopt_wear_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-    fruits_ = file("fruits.csv");
-    std::ofstream(fruits_) << "id,x,y,z\n1,0.45,0.10,0.35\n2,0.40,-0.15,0.30\n3,0.50,0.05,0.45\n";
+    TempDirTest::SetUp();
+    fruits_ = write("fruits.csv", "id,x,y,z\n1,0.45,0.10,0.35\n2,0.40,-0.15,0.30\n3,0.50,0.05,0.45\n");
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  std::string file(const std::string& name) const { return path(name); }
   std::string plan(const std::string& robot, const std::string& name) {
     const auto r = run_pickopt({"plan", "--robot", robot, "--fruits", fruits_, "--solver", "multi-weight", "--format", "json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -39,7 +37,6 @@ class CliWear : public ::testing::Test {
     std::ifstream in(path);
     return json::parse(in);
   }
-  std::filesystem::path dir_;
   std::string fruits_;
 };
 

@@ -23,14 +23,7 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-std::optional<InputError> input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using test::input_error;
 
 TEST(CostModels, EveryModelHasANameUnitAndAtLeastOneSpace) {
   std::set<std::string> names;
@@ -101,16 +94,13 @@ TEST(CostModels, NamesInTheWrongSpaceOrMisspeltAreInputErrors) {
   EXPECT_THAT(old->what(), HasSubstr("unknown objective"));
 }
 
-class CostModelsCli : public ::testing::Test {
+class CostModelsCli : public test::TempDirTest {
  protected:
+  CostModelsCli() : TempDirTest("pickopt_cost_models") {}
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("pickopt_cost_models_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-    fruits_ = (dir_ / "f.csv").string();
-    std::ofstream(fruits_) << "id,x,y,z\na,0.45,0.10,0.35\nb,0.45,0.10,0.55\nc,0.40,-0.15,0.30\n";
+    TempDirTest::SetUp();
+    fruits_ = write("f.csv", "id,x,y,z\na,0.45,0.10,0.35\nb,0.45,0.10,0.55\nc,0.40,-0.15,0.30\n");
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
   std::string fruits_;
 };
 

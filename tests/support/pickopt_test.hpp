@@ -9,13 +9,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <unistd.h>
+
+#include "pickopt/core/errors.hpp"
 
 namespace pickopt::test {
 
@@ -53,6 +57,16 @@ inline std::vector<std::map<std::string, std::string>> csv_rows(const std::strin
     rows.push_back(row);
   }
   return rows;
+}
+
+/// The InputError f throws, or nullopt when it throws none (other exceptions propagate).
+inline std::optional<InputError> input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  return std::nullopt;
 }
 
 /// Fixture base: a fresh temporary directory per test, <prefix>_<test name>_<pid> under the system temp folder,
