@@ -31,29 +31,33 @@ dh:
 # motor-side rotor inertia in kg cm^2 (2.027236783 and 0.219280696), here in kg m^2.
 # Winding resistances are ASSUMED (not published): 0.4 ohm (big joints), 1.2 ohm (wrist), typical of 48 V
 # frameless servo motors of this size. Friction is not modelled (no data: coulomb_nm, viscous_nm_s = 0).
+# rotor.rated_torque_nm (T_N of the gear rating rule, energy/wear.hpp): the URDF's <limit effort> (133 Nm for the
+# 121:1 joints, 13.5 Nm for the wrist). ASSUMED: that AUBO's effort is the reducer's rated output torque (the file
+# also gives start_stop 207 / 34 Nm, which matches a strain-wave gear's repeated peak torque of that size); the
+# catalogue rated torque of AUBO's reducers is not published.
 joints:
   - {name: shoulder_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
-     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 133},
      link: {mass_kg: 4.848581, com_m: [-0.00001, 0.001807, -0.013854], inertia_kg_m2: [0.011842, 0, 0.000004, 0.0118, -0.000103, 0.008103]},
      motor: {torque_constant_nm_a: 0.0720661157025, resistance_ohm: 0.4, rotor_inertia_kg_m2: 2.027236783e-4}}
   - {name: upperArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
-     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 133},
      link: {mass_kg: 10.836261, com_m: [0.2040, 0, 0.006603], inertia_kg_m2: [0.026024, 0.00002, 0, 0.432805, 0, 0.425155]},
      motor: {torque_constant_nm_a: 0.0720661157025, resistance_ohm: 0.4, rotor_inertia_kg_m2: 2.027236783e-4}}
   - {name: foreArm_joint, limits_deg: [-175, 175], max_velocity_rad_s: 2.5964, max_acceleration_rad_s2: 8.0, max_jerk_rad_s3: 50,
-     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 200, gear_ratio: 121, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 133},
      link: {mass_kg: 2.849168, com_m: [0.264626, -0.00002, 0.093611], inertia_kg_m2: [0.003634, 0.000007, 0.000168, 0.065327, 0.000002, 0.064676]},
      motor: {torque_constant_nm_a: 0.0720661157025, resistance_ohm: 0.4, rotor_inertia_kg_m2: 2.027236783e-4}}
   - {name: wrist1_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
-     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 13.5},
      link: {mass_kg: 1.628022, com_m: [0.000038, 0.011278, -0.001539], inertia_kg_m2: [0.001951, 0.000003, 0.000001, 0.001154, -0.000042, 0.001931]},
      motor: {torque_constant_nm_a: 0.0702178217822, resistance_ohm: 1.2, rotor_inertia_kg_m2: 2.19280696e-5}}
   - {name: wrist2_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
-     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 13.5},
      link: {mass_kg: 1.628022, com_m: [-0.000038, -0.011278, -0.001539], inertia_kg_m2: [0.001951, 0.000003, -0.000001, 0.001154, 0.000042, 0.001931]},
      motor: {torque_constant_nm_a: 0.0702178217822, resistance_ohm: 1.2, rotor_inertia_kg_m2: 2.19280696e-5}}
   - {name: wrist3_joint, limits_deg: [-175, 175], max_velocity_rad_s: 3.1105, max_acceleration_rad_s2: 10.0, max_jerk_rad_s3: 80,
-     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000},
+     rated_power_w: 100, gear_ratio: 101, rotor: {inner_rated_speed_rpm: 1000, outer_rated_speed_rpm: 30, life_h: 1000, rated_torque_nm: 13.5},
      link: {mass_kg: 0.1978, com_m: [0.000022, 0.0006, -0.017081], inertia_kg_m2: [0.000118, 0, 0, 0.000112, 0.000001, 0.000184]},
      motor: {torque_constant_nm_a: 0.0702178217822, resistance_ohm: 1.2, rotor_inertia_kg_m2: 2.19280696e-5}}
 # Electronics power while the arm is on: ASSUMED 46 W (not published for the AUBO-i5; Ma et al. 2023's three

@@ -147,10 +147,16 @@ JointSpec read_joint(const Reader& r, const YAML::Node& j, const std::string& pa
   s.gear_ratio = positive("gear_ratio", "(ratio)");
   const YAML::Node rotor = r.require(j, "rotor", path, "{inner_rated_speed_rpm, outer_rated_speed_rpm, life_h}");
   const std::string rp = path + ".rotor";
-  r.only_keys(rotor, {"inner_rated_speed_rpm", "outer_rated_speed_rpm", "life_h"}, rp);
+  r.only_keys(rotor, {"inner_rated_speed_rpm", "outer_rated_speed_rpm", "life_h", "rated_torque_nm"}, rp);
   s.rotor.inner_rated_speed_rpm = r.number_key(rotor, "inner_rated_speed_rpm", rp, "rpm");
   s.rotor.outer_rated_speed_rpm = r.number_key(rotor, "outer_rated_speed_rpm", rp, "rpm");
   s.rotor.life_h = r.number_key(rotor, "life_h", rp, "hours");
+  if (rotor["rated_torque_nm"]) {  // optional: 0 = unknown (the gear damage of energy/wear.hpp needs it)
+    s.rotor.rated_torque_nm = r.number(rotor["rated_torque_nm"], rp + ".rated_torque_nm");
+    if (!(s.rotor.rated_torque_nm > 0) || !std::isfinite(s.rotor.rated_torque_nm))
+      throw InputError(r.at(rotor["rated_torque_nm"], rp + ".rated_torque_nm"), format_number(s.rotor.rated_torque_nm), "must be positive",
+                       "> 0 Nm (the reducer's rated output torque), or leave the key out (unknown)");
+  }
   if (j["link"]) s.link = read_link(r, j["link"], path + ".link");
   if (j["motor"]) s.motor = read_motor(r, j["motor"], path + ".motor");
   return s;

@@ -77,6 +77,7 @@ MoveEnergy DynamicsEnergyModel::move(const JointVector& from, const JointVector&
   const auto bounds = trajectory.phase_boundaries_s();
   const auto n = static_cast<Eigen::Index>(robot_.dof());
   const bool shared_bus = options_.regeneration == Regeneration::SharedBus;
+  e.cubic_load = JointVector::Zero(n);
   JointState st;
   for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
     const double half = (bounds[k + 1] - bounds[k]) / 2, mid = (bounds[k + 1] + bounds[k]) / 2;
@@ -100,6 +101,10 @@ MoveEnergy DynamicsEnergyModel::move(const JointVector& from, const JointVector&
       e.mechanical_work_j += w * mech;
       e.positive_mechanical_work_j += w * positive;
       e.copper_loss_j += w * copper;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double t = std::abs(tau[i]);
+        e.cubic_load[i] += w * std::abs(st.qd[i]) * t * t * t;
+      }
     }
   }
   e.idle_j = idle_power_w_ * e.duration_s;
@@ -119,6 +124,7 @@ MoveEnergy DynamicsEnergyModel::hold(const JointVector& q, double dwell_s) const
   MoveEnergy e;
   e.model = name();
   e.duration_s = dwell_s;
+  e.cubic_load = JointVector::Zero(tau.size());  // standing still turns no gear
   e.copper_loss_j = copper * dwell_s;
   e.idle_j = idle_power_w_ * dwell_s;
   e.energy_j = e.copper_loss_j + e.idle_j;

@@ -138,6 +138,40 @@ double gear_damage(const GearRating& r, double input_speed_rpm, double torque_nm
   return std::abs(input_speed_rpm) * t * t * t * (dt_s / 3600.0) / (r.rated_life_h * r.rated_input_speed_rpm * std::pow(r.rated_torque_nm, 3));
 }
 
+GearRating gear_rating(const RobotModel& robot, std::size_t i) {
+  const RotorSpec& r = robot.joints.at(i).rotor;
+  if (!(r.rated_torque_nm > 0) || !std::isfinite(r.rated_torque_nm))
+    throw InputError({robot.source.empty() ? robot.name : robot.source, 0, fmt::format("joints[{}].rotor.rated_torque_nm", i)},
+                     format_number(r.rated_torque_nm), "joint " + robot.joints[i].name + ": gear damage needs the reducer's rated output torque",
+                     "rotor: {rated_torque_nm: > 0} (Nm, output side) in the robot description");
+  life_angles(robot, i);  // rated speeds and life, with their own message
+  return {r.rated_torque_nm, r.inner_rated_speed_rpm, r.life_h};
+}
+
+bool has_gear_ratings(const RobotModel& robot) {
+  for (const auto& j : robot.joints)
+    if (!(j.rotor.rated_torque_nm > 0) || !(j.rotor.inner_rated_speed_rpm > 0) || !(j.rotor.life_h > 0)) return false;
+  return !robot.joints.empty();
+}
+
+GearDamageModel::GearDamageModel(const RobotModel& robot, const WearOptions& options) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  scale_ = JointVector::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const GearRating g = gear_rating(robot, k);
+    // Harmonic Drive rating rule as life used: |n_in| |tau|^3 dt / (L_n n_N T_N^3), n in rpm, t in hours
+    const double rpm_per_rad_s = reduction_factor(robot, k, options) * 60.0 / (2 * M_PI);
+    scale_[i] = rpm_per_rad_s / 3600.0 / (g.rated_life_h * g.rated_input_speed_rpm * std::pow(g.rated_torque_nm, 3));
+  }
+}
+
+JointVector GearDamageModel::damage(const JointVector& cubic_load) const {
+  if (cubic_load.size() != scale_.size())
+    throw std::invalid_argument(fmt::format("GearDamageModel::damage: {} cubic loads for {} joints", cubic_load.size(), scale_.size()));
+  return cubic_load.cwiseProduct(scale_);
+}
+
 void accumulate(std::vector<JointWear>& a, const std::vector<JointWear>& b) {
   if (a.size() != b.size()) throw std::invalid_argument("accumulate: joint counts differ");
   for (std::size_t i = 0; i < a.size(); ++i) {

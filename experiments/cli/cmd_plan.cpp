@@ -100,6 +100,13 @@ void run_plan(PlanArgs& a, Output& out) {
                        "task {:.2f} s; {} unreachable",
                        tt.distance_m, tt.weighted_joint_cost_deg, tt.weighted_joint_cost_rad, tt.motion_time_s, tt.dwell_s, tt.task_time_s,
                        outcome.cycles.unreachable.size()));
+  if (tt.has_energy) out.line(fmt::format("energy: {:.4f} Wh (dynamics model)", tt.energy_wh));
+  else out.line(tt.energy_note);
+  if (!tt.gear_damage.empty()) {
+    std::string joints;
+    for (std::size_t i = 0; i < tt.gear_damage.size(); ++i) joints += fmt::format("{}{} {:.3g}", i ? ", " : "", scene.robot.joints[i].name, tt.gear_damage[i]);
+    out.line("gear damage (fraction of rated life): " + joints);
+  }
 }
 
 }  // namespace
@@ -118,7 +125,7 @@ void add_plan_command(CLI::App& app, Output& out) {
   add_real_option(sub, "--dwell", a.dwell_s, 0, 1e6, "end-effector time per fruit beyond the motion, s (Zhang Table 5: about 10 s)");
   sub->add_option("--initial-deg", a.initial_deg, "initial joint angles in degrees, comma-separated (default all zeros, Ma 4.2.1)");
   sub->add_option("--solver", a.request.method, "multi-weight (Ma), multi-weight+dp, exact, or a sequencing solver (pickopt solvers)")->capture_default_str();
-  sub->add_option("--objective", a.request.objective, "what the plan minimises: distance-2d, distance-3d (tool travel), joint-weighted (Ma), time (see pickopt objectives)")->capture_default_str();
+  sub->add_option("--objective", a.request.objective, "what the plan minimises: " + fmt::format("{}", fmt::join(experiments::plan_objectives(), ", ")) + " (see pickopt objectives)")->capture_default_str();
   sub->add_option("--set", a.sets, "method option key=value (repeatable): a solver's options, or exact's max_n / max_memory_gib");
   add_seed_option(sub, "--seed", a.request.seed, "seed of a stochastic solver");
   add_real_option(sub, "--max-time", a.request.budget.max_time_s, 0, std::numeric_limits<double>::max(), "budget: wall seconds (0 = none)");

@@ -57,6 +57,17 @@ std::vector<CostModelInfo> make_models() {
                    return model->move(a, b, pick).energy_j + (dwell > 0 ? model->hold(b, dwell).energy_j : 0.0);
                  };
                }});
+  // load-aware gear damage (energy/wear.hpp): the Harmonic Drive rating rule on the dynamics model's torques, summed
+  // over the joints, in millionths of the rated life so that a move costs O(1) (solvers' tolerances are absolute)
+  m.push_back({"wear", "gear damage summed over the joints: integral |n_in| |tau|^3 dt / (L_n n_N T_N^3) from rigid-body dynamics, in ppm of the rated life (needs inertials and rotor.rated_torque_nm)", "ppm rated life",
+               nullptr, [](const JointCostContext& c) -> solvers::SegmentCost {
+                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot);
+                 const auto gear = std::make_shared<const energy::GearDamageModel>(*c.robot, c.wear);
+                 const energy::MotionOptions approach = c.approach, pick = c.pick;
+                 return [model, gear, approach, pick](const JointVector& a, const JointVector& b, solvers::Segment kind) {
+                   return 1e6 * gear->total(model->move(a, b, kind == solvers::Segment::Pick ? pick : approach).cubic_load);  // a dwell turns no gear
+                 };
+               }});
   return m;
 }
 

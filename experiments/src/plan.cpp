@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/text_io.hpp"
@@ -16,6 +17,9 @@ namespace {
 
 using nlohmann::json;
 constexpr double kDeg = 180.0 / M_PI;
+constexpr const char* kGearModel =
+    "Harmonic Drive rating rule: integral |n_in| |tau|^3 dt / (L_n n_N T_N^3), tau from the dynamics model, "
+    "T_N = rotor.rated_torque_nm, n_N = rotor.inner_rated_speed_rpm, L_n = rotor.life_h (fraction of the rated life)";
 
 bool own_method(const std::string& m) { return m == "multi-weight" || m == "multi-weight+dp" || m == "exact"; }
 
@@ -39,7 +43,7 @@ struct Segmenter {
 };
 
 PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const solvers::JointPlanProblem& p, const solvers::JointPlan& plan,
-                     const Segmenter& seg) {
+                     const Segmenter& seg, const energy::WearOptions& wear_options) {
   PlanTotals t;
   std::unique_ptr<energy::EnergyModel> model;  // the energy totals, when the robot description allows them
   try {
@@ -48,21 +52,40 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
   } catch (const InputError& e) {
     t.energy_note = std::string("no energy: ") + e.what();
   }
+  std::optional<energy::GearDamageModel> gear;  // load-aware gear damage from the same torques
+  if (!model) {
+    t.gear_note = "none: the gear damage needs the dynamics model's torques (" + t.energy_note + ")";
+  } else {
+    try {
+      gear.emplace(scene.robot, wear_options);
+      t.gear_damage = std::vector<double>(scene.robot.dof(), 0.0);
+    } catch (const InputError& e) {
+      t.gear_note = std::string("none: ") + e.what();
+    }
+  }
   JointVector at = scene.initial;
-  double fruit_j = 0;
+  double fruit_j = 0, fruit_damage = 0;
+  auto add_energy = [&](const energy::MoveEnergy& e) {
+    fruit_j += e.energy_j;
+    if (!gear) return;
+    const JointVector d = gear->damage(e.cubic_load);
+    for (Eigen::Index i = 0; i < d.size(); ++i) t.gear_damage[static_cast<std::size_t>(i)] += d[i];
+    fruit_damage += d.sum();
+  };
   auto add = [&](const JointVector& to, solvers::Segment kind) {
     t.distance_m += seg.distance(at, to);
     t.weighted_joint_cost_rad += weighted_joint_distance(at, to, seg.weights);
     t.motion_time_s += seg.time(at, to, kind);
     if (model) {
-      fruit_j += model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach).energy_j;
-      if (kind == solvers::Segment::Pick && scene.dwell_s > 0) fruit_j += model->hold(to, scene.dwell_s).energy_j;
+      add_energy(model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach));
+      if (kind == solvers::Segment::Pick && scene.dwell_s > 0) add_energy(model->hold(to, scene.dwell_s));
     }
     at = to;
   };
   for (const auto& v : plan.visits) {
     const PickCycle& c = cycles.cycles[v.cycle];
     fruit_j = 0;
+    fruit_damage = 0;
     add(c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)], solvers::Segment::Approach);
     add(c.pick.branches[static_cast<std::size_t>(v.pick_branch)], solvers::Segment::Pick);
     if (!cycles.drop_offs.empty()) add(p.state_config(v.exit_state), solvers::Segment::DropOff);
@@ -70,6 +93,7 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
       t.fruit_energy_wh.push_back(fruit_j / 3600.0);
       t.energy_wh += fruit_j / 3600.0;
     }
+    if (gear) t.fruit_gear_damage.push_back(fruit_damage);
   }
   t.weighted_joint_cost_deg = t.weighted_joint_cost_rad * kDeg;
   t.dwell_s = scene.dwell_s * static_cast<double>(plan.visits.size());
@@ -129,6 +153,10 @@ void check_plan_request(const PickScene& scene, const PlanRequest& q) {
   // the totals report the motion time whatever the objective: every joint's limits must be usable
   const JointVector z = JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
   energy::segment_time(scene.robot, z, JointVector::Constant(z.size(), 0.1), q.motion);
+  // the objective's own needs (inertials for energy, rated torques for wear), before any IK
+  joint_cost_model(q.objective, q.objective_where)
+      .joints({&scene.robot, energy::rated_power_weights(scene.robot, q.weights), q.motion,
+               energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where), scene.dwell_s, q.wear});
 }
 
 PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
@@ -145,7 +173,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   }
   const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
                       energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
-  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s};
+  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s, q.wear};
   auto problem =
       std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, joint_cost_model(q.objective, q.objective_where).joints(context));
   if (q.method == "multi-weight") {
@@ -179,7 +207,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   out.lower_bound = out.plan.lower_bound;
   out.evaluations = out.plan.evaluations;
   out.message = out.plan.message;
-  out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg);
+  out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg, q.wear);
   for (const auto& v : out.plan.visits) out.exit_configs.push_back(problem->state_config(v.exit_state));
   out.path.push_back(scene.initial);
   for (std::size_t k = 0; k < out.plan.visits.size(); ++k) {
@@ -189,7 +217,8 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
     out.path.push_back(c.pick.branches[static_cast<std::size_t>(v.pick_branch)]);
     if (!out.cycles.drop_offs.empty()) out.path.push_back(out.exit_configs[k]);
   }
-  out.wear = energy::rotation_wear(scene.robot, out.path, q.wear);  // Ma et al. 2023 eq. 7 (gear damage needs torques)
+  out.wear = energy::rotation_wear(scene.robot, out.path, q.wear);  // Ma et al. 2023 eq. 7
+  for (std::size_t i = 0; i < out.totals.gear_damage.size() && i < out.wear.size(); ++i) out.wear[i].gear_damage = out.totals.gear_damage[i];
   out.wear_fingerprint = energy::wear_fingerprint(scene.robot, q.wear);
   out.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
@@ -221,6 +250,7 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
     if (scene.fruits[c.fruit].mass_g > 0) f["mass_g"] = scene.fruits[c.fruit].mass_g;
     if (!scene.drop_offs.empty()) f["drop_off"] = scene.drop_offs[c.drop_off].name;
     if (o.totals.has_energy) f["energy_wh"] = o.totals.fruit_energy_wh.at(fruits.size());
+    if (!o.totals.gear_damage.empty()) f["gear_damage"] = o.totals.fruit_gear_damage.at(fruits.size());  // summed over the joints
     fruits.push_back(f);
   }
   json unreachable = json::array();
@@ -254,6 +284,11 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
   } else {
     j["totals"]["energy_model"] = o.totals.energy_note;
   }
+  if (!o.totals.gear_damage.empty()) {
+    double sum = 0;
+    for (const double d : o.totals.gear_damage) sum += d;
+    j["totals"]["gear_damage"] = sum;  // life used, summed over the joints (per joint: wear.joints)
+  }
   json wear = json::array();
   for (const auto& w : o.wear)
     wear.push_back({{"name", w.name},
@@ -264,7 +299,7 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
                     {"gear_damage", w.gear_damage}});
   j["wear"] = {{"fingerprint", o.wear_fingerprint},
                {"loss_ratio_unit", "fraction of the rotor's life angle (Ma et al. 2023 eq. 7; Table 9 prints percent)"},
-               {"gear_damage_model", "none: needs output torques (not computed yet), 0"},
+               {"gear_damage_model", o.totals.gear_damage.empty() ? o.totals.gear_note : kGearModel},
                {"joints", wear}};
   if (!o.plan.rounds.empty()) {
     json rounds = json::array();

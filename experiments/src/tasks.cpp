@@ -819,6 +819,7 @@ class PlanTask final : public Task {
     for (std::size_t i = 0; i < o.wear.size(); ++i) {  // Ma Table 9 in percent, per joint J1..Jn
       row[fmt::format("wear.J{}.outer_loss_pct", i + 1)] = 100 * o.wear[i].outer_loss_ratio;
       row[fmt::format("wear.J{}.inner_loss_pct", i + 1)] = 100 * o.wear[i].inner_loss_ratio;
+      if (!o.totals.gear_damage.empty()) row[fmt::format("wear.J{}.gear_damage_pct", i + 1)] = 100 * o.wear[i].gear_damage;
     }
     // Ma Tables 4-6: round, fruit, that round's weighted value (pickopt report --layout rounds); multi-weight+dp's
     // rounds are the greedy's, whose branches it then changes: only the greedy's own rows carry them

@@ -329,6 +329,17 @@ TEST(RobotYaml, ZeroGearRatioIsRejected) {
   expect_input_error(y, "joints[0].gear_ratio", 7, "must be positive");
 }
 
+TEST(RobotYaml, RatedTorqueIsOptionalPositiveAndReadFromTheShippedArms) {
+  std::string y = aubo_yaml();
+  EXPECT_EQ(robot_from_yaml(y, "ok.yaml").joints[0].rotor.rated_torque_nm, 0.0);  // absent: unknown
+  y.replace(y.find("life_h: 1000}"), 13, "life_h: 1000, rated_torque_nm: -3}");
+  expect_input_error(y, "joints[0].rotor.rated_torque_nm", 7, "must be positive");
+  const RobotModel aubo = load_robot("aubo_i5");
+  EXPECT_EQ(aubo.joints[0].rotor.rated_torque_nm, 133.0);  // AUBO URDF <limit effort>
+  EXPECT_EQ(aubo.joints[5].rotor.rated_torque_nm, 13.5);
+  for (const JointSpec& j : load_robot("rocr6").joints) EXPECT_GT(j.rotor.rated_torque_nm, 0) << j.name;
+}
+
 TEST(RobotYaml, NegativeIdlePowerOrPayloadIsRejected) {
   expect_input_error(aubo_yaml() + "idle_power_w: -5\n", "idle_power_w", 8, "must not be negative");
   expect_input_error(aubo_yaml() + "payload_kg: -0.1\n", "payload_kg", 8, "must not be negative");

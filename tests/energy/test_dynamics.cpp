@@ -10,7 +10,9 @@
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/energy/dynamics.hpp"
 #include "pickopt/energy/energy_model.hpp"
+#include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/motion_time.hpp"
+#include "pickopt/energy/wear.hpp"
 #include "pickopt_test.hpp"
 
 namespace pickopt::energy {
@@ -163,6 +165,63 @@ TEST(MoveEnergy, HorizontalPendulumTrapezoidMatchesItsClosedForm) {
   // A shared bus with P0 above the braking power never clips: the braking energy is reused.
   const MoveEnergy s = DynamicsEnergyModel(r).move(vec({0}), vec({2}), {});
   EXPECT_NEAR(s.energy_j, P0 * T + copper, 1e-12);
+}
+
+TEST(GearDamage, HorizontalPendulumTrapezoidMatchesTheRatingRuleAndAtTheRatedTorqueIsTheInnerLossRatio) {
+  // tau = I a = 1 Nm while accelerating and braking (0.25 rad each of d = 2 rad), 0 while cruising:
+  // integral |qd| |tau|^3 dt = |tau|^3 x (the distance covered under torque) = 1 x v^2 / a = 0.5 rad Nm^3
+  const double m = 2.0, l = 0.5, v = 1, a = 2, tau = m * l * l * a, under_torque_rad = v * v / a, gear = 100;
+  RobotModel r = pendulum(m, l, false);
+  r.joints[0].rotor = {1000, 30, 1000, tau};  // T_N = the torque the move needs
+  const MoveEnergy e = DynamicsEnergyModel(r, mechanics_only()).move(vec({0}), vec({2}), {});
+  ASSERT_EQ(e.cubic_load.size(), 1);
+  EXPECT_NEAR(e.cubic_load[0], tau * tau * tau * under_torque_rad, 1e-12);
+  const GearDamageModel gear_model(r);
+  // at tau = T_N the rating rule is Ma's inner loss ratio of the rotation made under torque (wear.hpp)
+  const double inner_ratio = gear * under_torque_rad * 180 / M_PI / rotor_life_angle_deg(1000, 1000);
+  EXPECT_NEAR(gear_model.damage(e.cubic_load)[0], inner_ratio, 1e-18);
+  // hand: |n_in| = gear qd in rpm, t in hours, over L_n n_N T_N^3
+  EXPECT_NEAR(gear_model.total(e.cubic_load), gear * 60 / (2 * M_PI) * e.cubic_load[0] / 3600 / (1000 * 1000 * tau * tau * tau), 1e-18);
+  r.joints[0].rotor.rated_torque_nm = 2 * tau;  // twice the rated torque: an eighth of the damage (cubic)
+  EXPECT_NEAR(GearDamageModel(r).total(e.cubic_load), inner_ratio / 8, 1e-18);
+  WearOptions ma;
+  ma.inner_factor = 1000;  // the loss ratios' reduction factor is the gear damage's too
+  EXPECT_NEAR(GearDamageModel(r, ma).total(e.cubic_load), inner_ratio / 8 * 10, 1e-18);
+  EXPECT_EQ(DynamicsEnergyModel(r, mechanics_only()).hold(vec({1}), 5).cubic_load[0], 0.0);  // standing still turns no gear
+  EXPECT_THROW(gear_model.damage(JointVector::Zero(2)), std::invalid_argument);
+}
+
+TEST(GearDamage, QuadratureEqualsAFineSumOnTheAuboSCurve) {
+  const RobotModel r = load_robot("aubo_i5");
+  Rng rng(11);
+  const JointVector a = random_q(rng, 6, -1.5, 1.5), b = random_q(rng, 6, -1.5, 1.5);
+  MotionOptions s;
+  s.profile = MotionProfile::SCurve;
+  const DynamicsEnergyModel model(r);
+  const MoveEnergy e = model.move(a, b, s);
+  const SegmentTrajectory traj(r, a, b, s);
+  JointVector fine = JointVector::Zero(6);
+  const int steps = 20000;
+  const double dt = traj.duration_s() / steps;
+  for (int k = 0; k < steps; ++k) {  // midpoint rule
+    const JointState st = traj.at((k + 0.5) * dt);
+    const JointVector tq = model.dynamics().torques(st.q, st.qd, st.qdd);
+    for (Eigen::Index i = 0; i < 6; ++i) fine[i] += dt * std::abs(st.qd[i]) * std::pow(std::abs(tq[i]), 3);
+  }
+  for (Eigen::Index i = 0; i < 6; ++i) EXPECT_NEAR(e.cubic_load[i], fine[i], 1e-4 * fine.maxCoeff()) << i;
+  EXPECT_GT(GearDamageModel(r).total(e.cubic_load), 0);
+}
+
+TEST(GearDamage, AMissingRatedTorqueNamesTheJointAndKey) {
+  RobotModel r = load_robot("aubo_i5");
+  EXPECT_TRUE(has_gear_ratings(r));
+  r.joints[3].rotor.rated_torque_nm = 0;
+  EXPECT_FALSE(has_gear_ratings(r));
+  const auto e = test::input_error([&] { GearDamageModel{r}; });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->where().key, "joints[3].rotor.rated_torque_nm");
+  EXPECT_THAT(e->what(), HasSubstr("wrist1_joint"));
+  EXPECT_FALSE(has_gear_ratings(load_robot("aubo_i5_zhang2024")));
 }
 
 TEST(MoveEnergy, HorizontalPendulumSCurveMatchesItsClosedForm) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <set>
 
 #include "pickopt/core/ik.hpp"
@@ -34,7 +35,7 @@ TEST(CostModels, EveryModelHasANameUnitAndAtLeastOneSpace) {
     EXPECT_TRUE(m.fruits || m.joints) << m.name;
   }
   EXPECT_EQ(cost_model_names(true, false), (std::vector<std::string>{"distance-2d", "distance-3d"}));
-  EXPECT_EQ(cost_model_names(false, true), (std::vector<std::string>{"distance-2d", "distance-3d", "joint-weighted", "time", "energy"}));
+  EXPECT_EQ(cost_model_names(false, true), (std::vector<std::string>{"distance-2d", "distance-3d", "joint-weighted", "time", "energy", "wear"}));
 }
 
 TEST(CostModels, FruitDistancesAreHandComputed) {
@@ -75,6 +76,12 @@ TEST(CostModels, JointSegmentCostsAreHandComputed) {
   EXPECT_NEAR(energy(a, b, Segment::Approach), model.move(a, b, c.approach).energy_j, 1e-9);
   EXPECT_NEAR(energy(a, b, Segment::Pick), model.move(a, b, c.pick).energy_j + model.hold(b, 4).energy_j, 1e-9);
   EXPECT_NE(energy(a, b, Segment::DropOff), energy(b, a, Segment::DropOff));  // gravity: asymmetric
+  // wear: the gear damage of the move's torques, summed over the joints, in ppm; the dwell turns no gear
+  const auto wear = joint_cost_model("wear", {}).joints(c);
+  const energy::GearDamageModel gear(robot);
+  EXPECT_NEAR(wear(a, b, Segment::Approach), 1e6 * gear.total(model.move(a, b, c.approach).cubic_load), 1e-12);
+  EXPECT_NEAR(wear(a, b, Segment::Pick), 1e6 * gear.total(model.move(a, b, c.pick).cubic_load), 1e-12);
+  EXPECT_GT(wear(a, b, Segment::Approach), 0);
 }
 
 TEST(CostModels, NamesInTheWrongSpaceOrMisspeltAreInputErrors) {
@@ -151,6 +158,49 @@ TEST_F(CostModelsCli, AnEnergyPlanReportsItsEnergyPerFruitAndBeatsTheOthersOnIt)
   for (const char* other : {"joint-weighted", "time", "distance-3d"})
     EXPECT_LE(e["totals"]["energy_wh"].get<double>(), plan("exact", other)["totals"]["energy_wh"].get<double>() + 1e-12) << other;
   EXPECT_LE(e["totals"]["energy_wh"].get<double>(), plan("multi-weight", "energy")["totals"]["energy_wh"].get<double>() + 1e-12);
+}
+
+TEST_F(CostModelsCli, AWearPlanReportsGearDamagePerFruitAndJointAndBeatsTheOthersOnIt) {
+  auto plan = [&](const std::string& objective) {
+    const auto r = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits_, "--solver", "exact", "--objective", objective, "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json::object();
+  };
+  const json w = plan("wear");
+  ASSERT_TRUE(w["totals"].contains("gear_damage")) << w.dump();
+  double fruits = 0, joints = 0;
+  for (const auto& f : w["fruits"]) fruits += f["gear_damage"].get<double>();
+  for (const auto& j : w["wear"]["joints"]) joints += j["gear_damage"].get<double>();
+  const double total = w["totals"]["gear_damage"].get<double>();
+  EXPECT_GT(total, 0);
+  EXPECT_NEAR(fruits, total, 1e-12 * total + 1e-300);
+  EXPECT_NEAR(joints, total, 1e-12 * total + 1e-300);
+  EXPECT_NEAR(w["objective_value"].get<double>(), 1e6 * total, 1e-6 * w["objective_value"].get<double>());  // ppm
+  EXPECT_TRUE(w["proven_optimal"].get<bool>());
+  EXPECT_THAT(w["wear"]["gear_damage_model"].get<std::string>(), HasSubstr("rating rule"));
+  for (const char* other : {"joint-weighted", "time", "energy"})
+    EXPECT_LE(total, plan(other)["totals"]["gear_damage"].get<double>() * (1 + 1e-9)) << other;
+}
+
+TEST_F(CostModelsCli, WearNeedsRatedTorquesAndSaysWhichJointLacksOne) {
+  std::ifstream in(std::string(PICKOPT_SOURCE_DIR) + "/core/robots/aubo_i5.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string y = text.str();
+  const std::string first = ", rated_torque_nm: 133}";  // the first joint's
+  const std::size_t at = y.find(first);
+  ASSERT_NE(at, std::string::npos);
+  const std::string robot = write("no_torque.yaml", y.substr(0, at) + "}" + y.substr(at + first.size()));
+  const auto r = test::run_pickopt({"plan", "--robot", robot, "--fruits", fruits_, "--objective", "wear"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("joints[0].rotor.rated_torque_nm"));
+  EXPECT_THAT(r.err, HasSubstr("shoulder_joint"));
+  // other objectives still plan, and the plan says why it has no gear damage
+  const auto e = test::run_pickopt({"plan", "--robot", robot, "--fruits", fruits_, "--objective", "energy", "--format", "json"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const json j = json::parse(e.out);
+  EXPECT_FALSE(j["totals"].contains("gear_damage"));
+  EXPECT_THAT(j["wear"]["gear_damage_model"].get<std::string>(), HasSubstr("rated_torque_nm"));
 }
 
 TEST_F(CostModelsCli, ObjectivesListsEveryModelWithItsSpaces) {

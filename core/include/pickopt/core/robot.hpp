@@ -21,11 +21,14 @@ struct DhRow {
   double d_m = 0;
 };
 
-/// Rotor model of a joint's reducer (Ma et al. 2023, section 6): rated speeds and life of the rotors.
+/// Rotor model of a joint's reducer (Ma et al. 2023, section 6): rated speeds and life of the rotors, and the
+/// reducer's rated output torque for the load-aware gear damage (energy/wear.hpp: T_N, with n_N the inner rotor's
+/// rated speed and L_n the life).
 struct RotorSpec {
   double inner_rated_speed_rpm = 0;
   double outer_rated_speed_rpm = 0;
   double life_h = 0;
+  double rated_torque_nm = 0;  ///< T_N, output side; 0 = unknown (no gear damage). YAML joints[i].rotor.rated_torque_nm
 };
 
 /// Mass properties of the link joint i moves (with every link fixed to it), expressed in chain frame i: the frame

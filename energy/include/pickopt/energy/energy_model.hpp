@@ -45,6 +45,9 @@ struct MoveEnergy {
   double copper_loss_j = 0;               ///< integral of sum R_i (tau_i / (K_i gear_ratio_i))^2
   double idle_j = 0;                      ///< P0 duration_s
   double weighted_rotation_deg = 0;       ///< ma-proxy: sum w_i |dtheta_i| (Ma et al. 2023, Tables 4-6); 0 for dynamics
+  /// dynamics: per joint integral |qd_i| |tau_i|^3 dt (rad Nm^3), the load term of the gear rating rule
+  /// (wear.hpp, GearDamageModel), integrated with the energy from the same torques; empty for ma-proxy
+  JointVector cubic_load;
 };
 
 class EnergyModel {

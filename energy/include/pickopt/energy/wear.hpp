@@ -52,6 +52,30 @@ struct GearRating {
 double gear_damage(const GearRating& rating, double input_speed_rpm, double torque_nm, double dt_s,
                    const InputError::Where& where = {"robot", 0, "rotor"});
 
+/// The gear rating of joint i: T_N = rotor.rated_torque_nm, n_N = rotor.inner_rated_speed_rpm, L_n = rotor.life_h
+/// (so that at tau = T_N the damage equals the inner rotor's loss ratio, Ma's measure). InputError naming robot.source
+/// and joints[i].rotor.rated_torque_nm (or .rotor) and the joint when a value is unknown or not positive.
+GearRating gear_rating(const RobotModel& robot, std::size_t i);
+/// True when every joint has a rated torque (and so gear damage can be computed).
+bool has_gear_ratings(const RobotModel& robot);
+
+/// Gear damage per joint of a move from its cubic load (MoveEnergy::cubic_load, the dynamics model's integral of
+/// |qd_i| |tau_i|^3): D_i = integral |n_in| |tau_i|^3 dt / (L_n n_N T_N^3) with n_in = reduction factor x |qd_i| in rpm
+/// and t in hours. The reduction factor is the loss ratios' (WearOptions::inner_factor, else the gear ratio).
+/// Built once per robot (InputError as gear_rating for any joint, and for a bad reduction factor).
+class GearDamageModel {
+ public:
+  explicit GearDamageModel(const RobotModel& robot, const WearOptions& options = {});
+  /// Per joint damage (fractions of the rated life); std::invalid_argument when cubic_load has the wrong size
+  /// (a ma-proxy MoveEnergy has none).
+  JointVector damage(const JointVector& cubic_load) const;
+  /// Sum over the joints.
+  double total(const JointVector& cubic_load) const { return damage(cubic_load).sum(); }
+
+ private:
+  JointVector scale_;  // per joint: factor (60 / 2 pi) / 3600 / (L_n n_N T_N^3)
+};
+
 /// Adds b's rotations, loss ratios and damage to a's (same joints in the same order; std::invalid_argument otherwise).
 void accumulate(std::vector<JointWear>& a, const std::vector<JointWear>& b);
 

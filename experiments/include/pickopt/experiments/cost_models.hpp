@@ -20,6 +20,7 @@
 #include "pickopt/core/sequencing.hpp"
 #include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/motion_time.hpp"
+#include "pickopt/energy/wear.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 
 namespace pickopt::experiments {
@@ -30,12 +31,13 @@ struct JointCostContext {
   Eigen::VectorXd weights;                ///< energy::rated_power_weights (Ma Table 3)
   energy::MotionOptions approach, pick;   ///< approach and drop-off segments at V1, the pick segment at V1 / k
   double dwell_s = 0;                     ///< the end-effector's time at each fruit (held at the pick configuration)
+  energy::WearOptions wear;               ///< the reduction factor of the wear measures (gear damage's input speed)
 };
 
 struct CostModelInfo {
-  std::string name;     ///< what users type: distance-2d, distance-3d, joint-weighted, time, energy
+  std::string name;     ///< what users type: distance-2d, distance-3d, joint-weighted, time, energy, wear
   std::string summary;  ///< one line for listings
-  std::string unit;     ///< of the cost: "m", "weighted rad", "s"
+  std::string unit;     ///< of the cost: "m", "weighted rad", "s", "J", "ppm rated life"
   /// Fruit space: the cost matrix between fruit points (empty: joint space only).
   std::function<std::shared_ptr<const CostModel>(std::vector<Eigen::Vector3d>)> fruits;
   /// Joint space: the cost of one segment (empty: fruit space only).

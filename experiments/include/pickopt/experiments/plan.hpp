@@ -64,6 +64,9 @@ struct PlanTotals {
   std::string energy_note;               ///< why not, when not
   double energy_wh = 0;                  ///< electrical energy of every move and dwell (energy/energy_model.hpp, dynamics)
   std::vector<double> fruit_energy_wh;   ///< per visit: approach + pick + dwell + drop-off
+  std::vector<double> gear_damage;       ///< per joint: life used (energy/wear.hpp GearDamageModel); empty when unknown
+  std::vector<double> fruit_gear_damage; ///< per visit, summed over the joints
+  std::string gear_note;                 ///< why there is no gear damage, when there is none
 };
 
 struct PlanOutcome {
