@@ -57,8 +57,12 @@ void BM_MoveEnergyMaProxy(benchmark::State& state) {
 }
 BENCHMARK(BM_MoveEnergyMaProxy)->Unit(benchmark::kMicrosecond);
 
+/// One inverse-dynamics evaluation of the AUBO-i5: range(0) = 0 pickopt's own recursion (the default), 1 KDL's.
 void BM_InverseDynamics(benchmark::State& state) {
-  const pickopt::energy::Dynamics dynamics(pickopt::load_robot("aubo_i5"));
+  pickopt::energy::DynamicsOptions options;
+  options.backend = state.range(0) == 0 ? pickopt::energy::RneBackend::Native : pickopt::energy::RneBackend::Kdl;
+  state.SetLabel(state.range(0) == 0 ? "native" : "KDL");
+  const pickopt::energy::Dynamics dynamics(pickopt::load_robot("aubo_i5"), options);
   const auto qs = random_configurations(1026, 3);
   std::size_t k = 0;
   for (auto _ : state) {
@@ -67,7 +71,7 @@ void BM_InverseDynamics(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-BENCHMARK(BM_InverseDynamics);
+BENCHMARK(BM_InverseDynamics)->Arg(0)->Arg(1);
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 
 #include "pickopt/core/fruits.hpp"
 #include "pickopt/core/robot_io.hpp"
+#include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 
@@ -105,6 +106,28 @@ void BM_CycleTable(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(cycles.cycles.size()));
 }
 
+/// The energy objective's cost tables (issue 11: <= 2 s for 200 fruits on 2 cores): every cycle from every arm state,
+/// each move priced by the dynamics model, on range(1) threads with one model each; range(2) = 1: continuous picking
+/// (no drop-off: every fruit-to-fruit pair of branches). The plan's trapezoid profile, the pick segment at V1 / 10.
+void BM_EnergyTable(benchmark::State& state) {
+  PickScene scene = ma_scene(static_cast<std::size_t>(state.range(0)));
+  if (state.range(2) == 1) scene.drop_offs.clear();
+  const PickCycles cycles = build_pick_cycles(scene);
+  const energy::MotionOptions approach;
+  const energy::MotionOptions pick = energy::pick_segment_options(approach, 10);
+  auto factory = [&] {
+    auto model = std::make_shared<const energy::DynamicsEnergyModel>(scene.robot);
+    return solvers::SegmentCost([model, approach, pick](const JointVector& a, const JointVector& b, solvers::Segment k) {
+      return model->move(a, b, k == solvers::Segment::Pick ? pick : approach).energy_j;
+    });
+  };
+  for (auto _ : state) {
+    solvers::JointPlanProblem p(cycles, scene.initial, factory, static_cast<int>(state.range(1)));
+    benchmark::DoNotOptimize(p.states());
+  }
+  state.counters["fruits"] = static_cast<double>(cycles.cycles.size());
+}
+
 /// IK for every waypoint of every fruit (the scene's cycles).
 void BM_BuildCycles(benchmark::State& state) {
   const PickScene scene = ma_scene(static_cast<std::size_t>(state.range(0)));
@@ -120,6 +143,7 @@ BENCHMARK(BM_MultiWeightThenBranchDp)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Unit(b
 BENCHMARK(BM_ExactPlan)->Arg(5)->Arg(10)->Arg(16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_JointSpaceSa)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CycleTable)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EnergyTable)->Args({200, 1, 0})->Args({200, 2, 0})->Args({200, 1, 1})->Args({200, 2, 1})->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BuildCycles)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <kdl/rotationalinertia.hpp>
 #include <kdl/segment.hpp>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -68,8 +69,75 @@ void check_size(std::size_t dof, const JointVector& v, const char* key) {
 
 }  // namespace
 
+/// pickopt's recursive Newton-Euler on the chain given to KDL: segment i turns about unit axis a_i through its root
+/// (the previous segment's tip frame) and its tip frame is Rot(a_i, q_i) * F_i; its body (mass, centre of mass and
+/// inertia about it) is expressed in the tip frame. Everything is computed in each segment's tip frame; the base
+/// accelerates upwards by g (Luh, Walker & Paul's gravity trick, as KDL does). Fixed sizes, no allocation.
+struct NativeRne {
+  struct Link {
+    Eigen::Vector3d axis, com;
+    Eigen::Matrix3d f_r, inertia;
+    Eigen::Matrix3d axis_outer, axis_cross;  // a a^T and [a]x, for Rodrigues' formula
+    Eigen::Vector3d r, z;  // origin i-1 -> origin i and the axis, in tip frame i: constant (the turn leaves a fixed)
+    double mass = 0;
+  };
+  std::vector<Link> links;
+  Eigen::Vector3d base_acceleration = Eigen::Vector3d::Zero();  // -gravity, root frame
+
+  void add(const Eigen::Vector3d& a, const Eigen::Isometry3d& tip, double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia) {
+    Link L;
+    L.axis = a;
+    L.com = com;
+    L.f_r = tip.linear();
+    L.inertia = inertia;
+    L.axis_outer = a * a.transpose();
+    L.axis_cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+    // tip i in tip i-1 is Rot(a, q) F: r_i = (Rot F_r)^T Rot F_t = F_r^T F_t and z_i = (Rot F_r)^T a = F_r^T a
+    L.r = L.f_r.transpose() * tip.translation();
+    L.z = L.f_r.transpose() * a;
+    L.mass = mass;
+    links.push_back(L);
+  }
+
+  void torques(const JointVector& q, const JointVector& qd, const JointVector& qdd, JointVector& tau) const {
+    const std::size_t n = links.size();
+    std::array<Eigen::Matrix3d, kMaxJoints> rot;  // R_i: tip i in tip i-1
+    std::array<Eigen::Vector3d, kMaxJoints> f, mom;  // force on link i and its moment about the centre of mass
+    Eigen::Vector3d w = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero(), a = base_acceleration;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Link& L = links[i];
+      const auto k = static_cast<Eigen::Index>(i);
+      const double c = std::cos(q[k]), s = std::sin(q[k]);
+      const Eigen::Matrix3d turn = c * Eigen::Matrix3d::Identity() + s * L.axis_cross + (1 - c) * L.axis_outer;  // Rodrigues
+      rot[i].noalias() = turn * L.f_r;
+      const Eigen::Matrix3d rt = rot[i].transpose();
+      const Eigen::Vector3d w_prev = rt * w;
+      w = w_prev + L.z * qd[k];
+      dw = rt * dw + L.z * qdd[k] + w_prev.cross(L.z * qd[k]);
+      a = rt * a + dw.cross(L.r) + w.cross(w.cross(L.r));  // the joint point (origin i-1) lies on the axis
+      const Eigen::Vector3d a_com = a + dw.cross(L.com) + w.cross(w.cross(L.com));
+      f[i] = L.mass * a_com;
+      mom[i] = L.inertia * dw + w.cross(L.inertia * w);
+    }
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), N = Eigen::Vector3d::Zero();  // wrench on link i+1 at origin i, frame i+1
+    for (std::size_t i = n; i-- > 0;) {
+      const Link& L = links[i];
+      Eigen::Vector3d child_f = Eigen::Vector3d::Zero(), child_n = Eigen::Vector3d::Zero();
+      if (i + 1 < n) {
+        child_f = rot[i + 1] * F;
+        child_n = rot[i + 1] * N;
+      }
+      // moments about the joint point: the centre of mass is at r_i + com, the child's joint at r_i
+      N = mom[i] + (L.r + L.com).cross(f[i]) + child_n + L.r.cross(child_f);
+      F = f[i] + child_f;
+      tau[static_cast<Eigen::Index>(i)] = L.z.dot(N);
+    }
+  }
+};
+
 struct Dynamics::Impl {
   DynamicsOptions options;
+  NativeRne native;
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainIdSolver_RNE> solver;
   std::vector<double> reflected_rotor_kg_m2, coulomb_nm, viscous_nm_s;
@@ -110,8 +178,10 @@ Dynamics::Dynamics(const RobotModel& robot, const DynamicsOptions& options) : im
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
     offset.linear() = Eigen::AngleAxisd(cj.offset_rad, cj.axis.normalized()).toRotationMatrix();
     const Eigen::Vector3d a = cj.axis.normalized();
-    m.chain.addSegment(KDL::Segment(js.name, kdl_joint(js.name, a), to_kdl(offset * cj.post * next_pre),
-                                    to_kdl(transformed(body, next_pre.inverse()))));
+    const Eigen::Isometry3d tip = offset * cj.post * next_pre;
+    const Body in_tip = transformed(body, next_pre.inverse());
+    m.chain.addSegment(KDL::Segment(js.name, kdl_joint(js.name, a), to_kdl(tip), to_kdl(in_tip)));
+    m.native.add(a, tip, in_tip.mass, in_tip.com, in_tip.inertia);
     const double g = js.gear_ratio;
     m.reflected_rotor_kg_m2.push_back(g * g * js.motor.rotor_inertia_kg_m2);
     m.coulomb_nm.push_back(js.motor.coulomb_friction_nm);
@@ -119,6 +189,7 @@ Dynamics::Dynamics(const RobotModel& robot, const DynamicsOptions& options) : im
   }
   const Eigen::Matrix3d root = robot.base.linear() * robot.chain.front().pre.linear();
   const Eigen::Vector3d gravity = root.transpose() * Eigen::Vector3d(0, 0, -options.gravity_m_s2);
+  m.native.base_acceleration = -gravity;
   m.solver = std::make_unique<KDL::ChainIdSolver_RNE>(m.chain, KDL::Vector(gravity.x(), gravity.y(), gravity.z()));
   const auto nj = static_cast<unsigned>(n);
   m.q = KDL::JntArray(nj);
@@ -141,6 +212,23 @@ JointVector Dynamics::torques(const JointVector& q, const JointVector& qd, const
   check_size(n, q, "q");
   check_size(n, qd, "qd");
   check_size(n, qdd, "qdd");
+  JointVector tau(static_cast<Eigen::Index>(n));
+  rigid_body(q, qd, qdd, tau);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (m.options.rotor_inertia) tau[k] += m.reflected_rotor_kg_m2[i] * qdd[k];  // gear_ratio^2 J_m qdd
+    if (m.options.friction) tau[k] += m.coulomb_nm[i] * ((qd[k] > 0) - (qd[k] < 0)) + m.viscous_nm_s[i] * qd[k];
+  }
+  return tau;
+}
+
+void Dynamics::rigid_body(const JointVector& q, const JointVector& qd, const JointVector& qdd, JointVector& tau) const {
+  const Impl& m = *impl_;
+  if (m.options.backend == RneBackend::Native) {
+    m.native.torques(q, qd, qdd, tau);
+    return;
+  }
+  const std::size_t n = dof();
   for (std::size_t i = 0; i < n; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     m.q(static_cast<unsigned>(i)) = q[k];
@@ -149,29 +237,14 @@ JointVector Dynamics::torques(const JointVector& q, const JointVector& qd, const
   }
   if (m.solver->CartToJnt(m.q, m.qd, m.qdd, m.external, m.tau) < 0)
     throw std::runtime_error("KDL recursive Newton-Euler failed: " + std::string(m.solver->strError(m.solver->getError())));
-  JointVector tau(static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
-    double t = m.tau(static_cast<unsigned>(i));
-    if (m.options.rotor_inertia) t += m.reflected_rotor_kg_m2[i] * qdd[k];  // gear_ratio^2 J_m qdd
-    if (m.options.friction) t += m.coulomb_nm[i] * ((qd[k] > 0) - (qd[k] < 0)) + m.viscous_nm_s[i] * qd[k];
-    tau[k] = t;
-  }
-  return tau;
+  for (std::size_t i = 0; i < n; ++i) tau[static_cast<Eigen::Index>(i)] = m.tau(static_cast<unsigned>(i));
 }
 
 JointVector Dynamics::gravity_torques(const JointVector& q) const {
-  const Impl& m = *impl_;
   check_size(dof(), q, "q");
-  for (std::size_t i = 0; i < dof(); ++i) {
-    m.q(static_cast<unsigned>(i)) = q[static_cast<Eigen::Index>(i)];
-    m.qd(static_cast<unsigned>(i)) = 0;
-    m.qdd(static_cast<unsigned>(i)) = 0;
-  }
-  if (m.solver->CartToJnt(m.q, m.qd, m.qdd, m.external, m.tau) < 0)
-    throw std::runtime_error("KDL recursive Newton-Euler failed");
+  const JointVector zero = JointVector::Zero(q.size());
   JointVector tau(q.size());
-  for (std::size_t i = 0; i < dof(); ++i) tau[static_cast<Eigen::Index>(i)] = m.tau(static_cast<unsigned>(i));
+  rigid_body(q, zero, zero, tau);
   return tau;
 }
 

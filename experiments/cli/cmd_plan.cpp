@@ -129,6 +129,7 @@ void add_plan_command(CLI::App& app, Output& out) {
   sub->add_option("--set", a.sets, "method option key=value (repeatable): a solver's options, or exact's max_n / max_memory_gib");
   add_seed_option(sub, "--seed", a.request.seed, "seed of a stochastic solver");
   add_real_option(sub, "--max-time", a.request.budget.max_time_s, 0, std::numeric_limits<double>::max(), "budget: wall seconds (0 = none)");
+  add_integer_option(sub, "--threads", a.request.threads, 0, 1024, "threads for the cost tables (0 = every core; the plan is the same on any count)");
   add_real_option(sub, "--k", a.request.speed_ratio_k, 1, 1e6, "Ma eq. 3: the pick segment runs at the joint speed limits / k (paper: 10)");
   add_real_option(sub, "--wear-inner-factor", a.request.wear.inner_factor, 0, 1e6,
                   "inner-rotor turns per output turn for the loss ratios (0 = each joint's gear ratio; Ma Table 9 implies 1000)");

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <thread>
 
 #include "pickopt/core/errors.hpp"
 #include "pickopt/core/text_io.hpp"
@@ -174,8 +175,10 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
                       energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
   const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s, q.wear};
-  auto problem =
-      std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial, joint_cost_model(q.objective, q.objective_where).joints(context));
+  const CostModelInfo& objective = joint_cost_model(q.objective, q.objective_where);
+  const int threads = q.threads > 0 ? q.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto problem = std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial,
+                                                                   [&objective, &context] { return objective.joints(context); }, threads);
   if (q.method == "multi-weight") {
     out.plan = solvers::multi_weight(*problem);
     out.termination = "completed";

@@ -791,6 +791,7 @@ class PlanTask final : public Task {
     req.budget.cancel = q.cancel;
     req.speed_ratio_k = sc["k"].get<double>();
     req.wear.inner_factor = sc["wear_inner_factor"].get<double>();
+    req.threads = 1;  // the runner runs the runs in parallel
     req.motion.profile = sc["profile"].get<std::string>() == "s-curve" ? energy::MotionProfile::SCurve : energy::MotionProfile::Trapezoid;
     req.weights = sc["weights"].get<std::string>() == "sum" ? energy::WeightNormalisation::Sum : energy::WeightNormalisation::ReferencePower;
     const PlanOutcome o = plan_picking(p.scene, req);

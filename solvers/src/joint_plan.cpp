@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -36,7 +39,10 @@ std::vector<std::size_t> JointPlan::order() const {
 }
 
 JointPlanProblem::JointPlanProblem(const PickCycles& cycles, const JointVector& initial, SegmentCost cost)
-    : pick_(cycles), cost_(std::move(cost)) {
+    : JointPlanProblem(cycles, initial, [cost] { return cost; }, 1) {}
+
+JointPlanProblem::JointPlanProblem(const PickCycles& cycles, const JointVector& initial, const SegmentCostFactory& make_cost, int threads)
+    : pick_(cycles), cost_(make_cost()) {
   state_q_.push_back(initial);
   // exit states: every drop-off branch (shared by the cycles that drop there), else each cycle's pick branches
   std::vector<std::vector<std::size_t>> drop_states(pick_.drop_offs.size());
@@ -63,40 +69,69 @@ JointPlanProblem::JointPlanProblem(const PickCycles& cycles, const JointVector& 
       cycles_[j].exits = drop_states[c.drop_off];
     }
   }
-  const std::size_t S = state_q_.size();
-  for (std::size_t j = 0; j < cycles_.size(); ++j) {
-    const PickCycle& c = pick_.cycles[j];
-    Cycle& cy = cycles_[j];
-    const std::size_t P = c.pre_pick.branches.size(), K = c.pick.branches.size(), E = cy.exits.size();
-    cy.cost.assign(S * E, kInf);
-    cy.pre.assign(S * E, -1);
-    cy.pick.assign(S * E, -1);
-    // pick segment and drop-off segment do not depend on the entering state: tail[p][e] = min_k pick + drop
-    std::vector<double> tail(P * E, kInf);
-    std::vector<int> tail_k(P * E, -1);
-    for (std::size_t p = 0; p < P; ++p)
-      for (std::size_t k = 0; k < K; ++k) {
-        const double pick_seg = checked(cost_(c.pre_pick.branches[p], c.pick.branches[k], Segment::Pick), "pick");
-        for (std::size_t e = 0; e < E; ++e) {
-          double v = pick_seg;
-          if (continuous) {
-            if (e != k) continue;  // the exit is the pick branch itself
-          } else {
-            v += checked(cost_(c.pick.branches[k], state_q_[cy.exits[e]], Segment::DropOff), "drop_off");
-          }
-          if (v < tail[p * E + e]) tail[p * E + e] = v, tail_k[p * E + e] = static_cast<int>(k);
-        }
+  // the cycles are independent: each worker takes the next cycle with its own cost (a cost may keep scratch space),
+  // so the tables are the same on any number of threads; the first failing cycle's error is rethrown
+  const std::size_t workers = std::min<std::size_t>(threads > 0 ? static_cast<std::size_t>(threads) : 1, std::max<std::size_t>(cycles_.size(), 1));
+  std::vector<std::exception_ptr> errors(cycles_.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&](const SegmentCost& cost) {
+    for (std::size_t j = next++; j < cycles_.size(); j = next++) {
+      try {
+        build_cycle(j, cost);
+      } catch (...) {
+        errors[j] = std::current_exception();
       }
-    for (std::size_t s = 0; s < S; ++s) {
-      for (std::size_t p = 0; p < P; ++p) {
-        const double a = checked(cost_(state_q_[s], c.pre_pick.branches[p], Segment::Approach), "approach");
-        for (std::size_t e = 0; e < E; ++e) {
-          const double v = a + tail[p * E + e];
-          if (v < cy.cost[s * E + e]) {
-            cy.cost[s * E + e] = v;
-            cy.pre[s * E + e] = static_cast<int>(p);
-            cy.pick[s * E + e] = tail_k[p * E + e];
-          }
+    }
+  };
+  if (workers <= 1) {
+    work(cost_);
+  } else {
+    std::vector<SegmentCost> costs(workers);
+    costs[0] = cost_;
+    for (std::size_t w = 1; w < workers; ++w) costs[w] = make_cost();
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, std::cref(costs[w]));
+    work(costs[0]);
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+void JointPlanProblem::build_cycle(std::size_t j, const SegmentCost& cost) {
+  const std::size_t S = state_q_.size();
+  const bool continuous = pick_.drop_offs.empty();
+  const PickCycle& c = pick_.cycles[j];
+  Cycle& cy = cycles_[j];
+  const std::size_t P = c.pre_pick.branches.size(), K = c.pick.branches.size(), E = cy.exits.size();
+  cy.cost.assign(S * E, kInf);
+  cy.pre.assign(S * E, -1);
+  cy.pick.assign(S * E, -1);
+  // pick segment and drop-off segment do not depend on the entering state: tail[p][e] = min_k pick + drop
+  std::vector<double> tail(P * E, kInf);
+  std::vector<int> tail_k(P * E, -1);
+  for (std::size_t p = 0; p < P; ++p)
+    for (std::size_t k = 0; k < K; ++k) {
+      const double pick_seg = checked(cost(c.pre_pick.branches[p], c.pick.branches[k], Segment::Pick), "pick");
+      for (std::size_t e = 0; e < E; ++e) {
+        double v = pick_seg;
+        if (continuous) {
+          if (e != k) continue;  // the exit is the pick branch itself
+        } else {
+          v += checked(cost(c.pick.branches[k], state_q_[cy.exits[e]], Segment::DropOff), "drop_off");
+        }
+        if (v < tail[p * E + e]) tail[p * E + e] = v, tail_k[p * E + e] = static_cast<int>(k);
+      }
+    }
+  for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t p = 0; p < P; ++p) {
+      const double a = checked(cost(state_q_[s], c.pre_pick.branches[p], Segment::Approach), "approach");
+      for (std::size_t e = 0; e < E; ++e) {
+        const double v = a + tail[p * E + e];
+        if (v < cy.cost[s * E + e]) {
+          cy.cost[s * E + e] = v;
+          cy.pre[s * E + e] = static_cast<int>(p);
+          cy.pick[s * E + e] = tail_k[p * E + e];
         }
       }
     }

@@ -308,6 +308,27 @@ TEST(MoveEnergy, RegenerationClippingOrdersTheModels) {
 }
 
 // ---- the AUBO-i5 description against AUBO's URDF ---------------------------------------------------------------
+TEST(Dynamics, NativeRecursionEqualsKdlOnEveryShippedArmAndAUrdfChain) {
+  // pickopt's own recursive Newton-Euler (the default) against KDL's ChainIdSolver_RNE on the same chain, 1e-9 Nm
+  std::vector<RobotModel> robots{load_robot("aubo_i5"), load_robot("rocr6")};
+  robots.back().payload_kg = 0.8;  // the payload enters the last body
+  robots.back().tool = pose_from_xyz_rpy({0.01, -0.02, 0.15}, {0.1, 0.2, 0.3});
+  if (const std::string urdf = test::shared_data("robots/aubo_i5.urdf"); !urdf.empty()) robots.push_back(load_urdf_chain(urdf, "aubo_base", "wrist3_Link"));
+  for (RobotModel& r : robots) {
+    r.base = pose_from_xyz_rpy({0.3, 0.1, 0.2}, {0.4, -0.3, 1.0});  // a tilted base turns gravity
+    DynamicsOptions kdl;
+    kdl.backend = RneBackend::Kdl;
+    const Dynamics native(r), reference(r, kdl);
+    Rng rng(5);
+    for (int k = 0; k < 200; ++k) {
+      const JointVector q = random_q(rng, 6, -3, 3), qd = random_q(rng, 6, -2, 2), qdd = random_q(rng, 6, -8, 8);
+      const JointVector a = native.torques(q, qd, qdd), b = reference.torques(q, qd, qdd);
+      ASSERT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9) << r.name << " at " << k << ": " << a.transpose() << " vs " << b.transpose();
+      ASSERT_LT((native.gravity_torques(q) - reference.gravity_torques(q)).cwiseAbs().maxCoeff(), 1e-9) << r.name;
+    }
+  }
+}
+
 TEST(Dynamics, AuboYamlGravityTorquesEqualTheUrdfChain) {
   PICKOPT_REQUIRE_DATA(urdf, "robots/aubo_i5.urdf");
   const RobotModel u = load_urdf_chain(urdf, "aubo_base", "wrist3_Link");

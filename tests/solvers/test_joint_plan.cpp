@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <memory>
 #include <numeric>
 
 #include "pickopt/core/rng.hpp"
@@ -246,6 +248,36 @@ TEST(JointPlan, ExactPlanRefusesWhatItCannotHold) {
   o.max_n = 18;
   o.max_memory_gib = 1e-3;
   EXPECT_THROW(exact_plan(p, Budget{}, o), InputError);
+}
+
+TEST(JointPlan, TablesBuiltOnSeveralThreadsWithOneCostEachEqualTheOneThreadTables) {
+  for (const std::size_t drop : {0u, 3u}) {
+    const PickCycles c = random_cycles(23, 4, drop, 17);
+    std::atomic<int> made{0};
+    // each cost counts its own calls in a member it does not share: a shared cost would race
+    auto factory = [&] {
+      ++made;
+      auto calls = std::make_shared<long>(0);
+      return SegmentCost([calls](const JointVector& a, const JointVector& b, Segment k) {
+        ++*calls;
+        return weighted_joint_distance(a, b, kW) + (k == Segment::Pick ? 0.5 : 0.0);
+      });
+    };
+    const JointPlanProblem one(c, q2(0.1, -0.2), factory, 1);
+    made = 0;
+    const JointPlanProblem three(c, q2(0.1, -0.2), factory, 3);
+    EXPECT_EQ(made.load(), 3);  // one cost per worker
+    ASSERT_EQ(one.states(), three.states());
+    for (std::size_t j = 0; j < one.size(); ++j)
+      for (std::size_t s = 0; s < one.states(); ++s)
+        for (std::size_t e = 0; e < one.exit_states(j).size(); ++e) {
+          EXPECT_EQ(one.cycle_cost(j, s, e), three.cycle_cost(j, s, e));
+          EXPECT_EQ(one.cycle_branches(j, s, e), three.cycle_branches(j, s, e));
+        }
+  }
+  // an error on a worker reaches the caller
+  auto bad = [] { return SegmentCost([](const JointVector& a, const JointVector&, Segment) { return a[0] > 1 ? -1.0 : 0.0; }); };
+  EXPECT_THROW(JointPlanProblem(random_cycles(12, 3, 1, 5), q2(0, 0), bad, 2), InputError);
 }
 
 TEST(JointPlan, BadSegmentCostsAreErrors) {

@@ -1,18 +1,24 @@
 #pragma once
-// Rigid-body inverse dynamics of a RobotModel (issue 11): KDL's recursive Newton-Euler on the links' inertials
+// Rigid-body inverse dynamics of a RobotModel (issue 11): the recursive Newton-Euler on the links' inertials
 // (JointSpec::link, chain frame i), the payload as a point mass at the tool point, the drives' reflected rotor
-// inertia and friction (JointSpec::motor). Torques are output side (after the reducer), Nm.
+// inertia and friction (JointSpec::motor). Torques are output side (after the reducer), Nm. The same chain feeds
+// KDL's solver and pickopt's own recursion (RneBackend), which a test holds equal to KDL's.
 #include <memory>
 
 #include "pickopt/core/robot.hpp"
 
 namespace pickopt::energy {
 
+/// Which recursive Newton-Euler computes the rigid-body torques: pickopt's own (fixed-size, the default: several
+/// times faster) or KDL's ChainIdSolver_RNE on the same chain (the reference; a test holds them equal to 1e-9 Nm).
+enum class RneBackend { Native, Kdl };
+
 struct DynamicsOptions {
   double gravity_m_s2 = 9.81;  ///< along -z of the world frame; RobotModel::base rotates it into the chain
   bool payload = true;         ///< RobotModel::payload_kg as a point mass at the tool point
   bool rotor_inertia = true;   ///< + gear_ratio^2 J_m qdd
   bool friction = true;        ///< + coulomb sign(qd) + viscous qd
+  RneBackend backend = RneBackend::Native;
 };
 
 /// The KDL chain and solver of one robot, built once; torques() allocates nothing. Keeps a copy of the drive data
@@ -34,6 +40,7 @@ class Dynamics {
   JointVector gravity_torques(const JointVector& q) const;
 
  private:
+  void rigid_body(const JointVector& q, const JointVector& qd, const JointVector& qdd, JointVector& tau) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -47,6 +47,7 @@ struct PlanRequest {
   double speed_ratio_k = 10;           ///< Ma eq. 3: V1 = k V2 for the pick segment
   energy::WeightNormalisation weights = energy::WeightNormalisation::ReferencePower;
   energy::WearOptions wear;            ///< the inner rotor's factor (0: each joint's gear ratio; Ma Table 9 implies 1000)
+  int threads = 0;                     ///< threads for the cost tables (0: every core); the plan is the same on any count
   InputError::Where method_where{"command line", 0, "--solver"};
   InputError::Where objective_where{"command line", 0, "--objective"};
   InputError::Where k_where{"command line", 0, "--k"};

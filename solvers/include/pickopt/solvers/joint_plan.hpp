@@ -29,6 +29,9 @@ enum class Segment { Approach, Pick, DropOff };
 /// Cost of one segment between two configurations (>= 0, finite).
 using SegmentCost = std::function<double(const JointVector& from, const JointVector& to, Segment kind)>;
 
+/// Makes an independent SegmentCost (one per thread).
+using SegmentCostFactory = std::function<SegmentCost()>;
+
 /// Ma et al. 2023 4.2.1: f = sum_i w_i |theta_i - theta'_i|, the rated-power weighted joint travel (radians here).
 SegmentCost weighted_joint_cost(const Eigen::VectorXd& weights);
 
@@ -36,6 +39,9 @@ class JointPlanProblem {
  public:
   /// InputError when the cost returns a negative or non-finite value, or weights/sizes disagree.
   JointPlanProblem(const PickCycles& cycles, const JointVector& initial, SegmentCost cost);
+  /// The same tables built on `threads` threads (<= 1: this thread), each with its own cost from `make_cost` (for a
+  /// cost that is not thread-safe, e.g. one holding a dynamics model); identical to the one-thread tables.
+  JointPlanProblem(const PickCycles& cycles, const JointVector& initial, const SegmentCostFactory& make_cost, int threads);
 
   std::size_t size() const { return cycles_.size(); }
   const PickCycles& cycles() const { return pick_; }
@@ -66,6 +72,7 @@ class JointPlanProblem {
   SegmentCost cost_;
   std::vector<JointVector> state_q_;
   std::vector<Cycle> cycles_;
+  void build_cycle(std::size_t j, const SegmentCost& cost);
 };
 
 /// One visit of a plan: the cycle, its branches, its exit state and its cost.
