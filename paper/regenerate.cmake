@@ -279,6 +279,16 @@ if(FIGURES)
                --out ${OUT}/figures/ma2023_fig11_joints.png --data-out ${OUT}/figures/ma2023_fig11_joints.dat)
 endif()
 
+# ---- energy predictors against the dynamics model (issue 11): Ma's proxy and the motion time, AUBO-i5 moves ------
+run_experiment(energy_proxy_vs_dynamics embedded:energy_proxy_vs_dynamics)
+pickopt_step("energy proxy vs dynamics (LaTeX)" OUTPUT_FILE ${OUT}/tables/energy_proxy_vs_dynamics.tex
+             ARGS report ${OUT}/runs/energy_proxy_vs_dynamics --group-by entry,problem.source,problem.idle_power
+             --metrics r_energy,r_time_energy,partial_r_given_time,r_reverse,energy_mean_j,negative_work_share --format latex)
+if(FIGURES)
+  pickopt_step("energy proxy vs dynamics (figure)" ARGS plot moves ${OUT}/runs/energy_proxy_vs_dynamics --method ma-proxy
+               --out ${OUT}/figures/energy_proxy_vs_dynamics.png --data-out ${OUT}/figures/energy_proxy_vs_dynamics.dat)
+endif()
+
 # ---- TSPLIB benchmark: solvers against proven optima --------------------------------------------------------------
 if(EXISTS ${SHARED_DATA}/tsplib/optima.csv)
   if(SIZE STREQUAL "ci")

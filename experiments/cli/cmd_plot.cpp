@@ -1,4 +1,4 @@
-// pickopt plot trend | convergence | route | residuals: option parsing and printing only; the figures are library
+// pickopt plot trend | convergence | route | moves | joints | residuals: option parsing and printing only; the figures are library
 // code (plot.hpp), drawn by gnuplot.
 #include <fmt/format.h>
 
@@ -99,11 +99,11 @@ void add_plot_command(CLI::App& app, Output& out) {
   plot->allow_extras();
   plot->callback([plot] {
     if (!plot->get_subcommands().empty()) return;
-    const std::vector<std::string> kinds{"trend", "convergence", "route", "residuals", "joints"};
+    const std::vector<std::string> kinds{"trend", "convergence", "route", "moves", "residuals", "joints"};
     const auto left = plot->remaining();
     throw InputError(option_where(""), left.empty() ? "" : left.front(),
                      left.empty() ? "which figure? (pickopt plot KIND ...)" : "unknown figure kind of 'pickopt plot'",
-                     "trend, convergence, route, residuals, joints" + (left.empty() ? std::string() : suggest(left.front(), kinds)));
+                     "trend, convergence, route, moves, residuals, joints" + (left.empty() ? std::string() : suggest(left.front(), kinds)));
   });
 
   {
@@ -158,6 +158,20 @@ void add_plot_command(CLI::App& app, Output& out) {
       const auto rows = load_rows(dir, out);
       req.labels = a.labels;
       draw(ex::route_plot(rows, req, rows_source(dir)), "route", a, out);
+    });
+  }
+  {
+    auto* sub = plot->add_subcommand("moves", "energy predictor against the dynamics energy, and E(A->B) against E(B->A), per move (moves task)");
+    static std::string dir;
+    static ex::MovesRequest req;
+    static FigureArgs a;
+    sub->add_option("dir", dir, "output directory of pickopt run --out of a moves descriptor (outputs: {moves: true})")->required();
+    sub->add_option("--method", req.method, "the predictor on the left panel's x axis (ma-proxy, time, rotation)")->capture_default_str();
+    add_figure_options(sub, a);
+    sub->callback([&out] {
+      const auto rows = load_rows(dir, out);
+      req.labels = a.labels;
+      draw(ex::moves_plot(rows, req, rows_source(dir)), "moves", a, out);
     });
   }
   {

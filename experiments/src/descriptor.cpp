@@ -303,9 +303,10 @@ ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::s
   }
   if (const YAML::Node o = root["outputs"]) {
     errors.check([&] {
-      c.only(o, {"trace", "route"}, "outputs");
+      c.only(o, {"trace", "route", "moves"}, "outputs");
       if (o["trace"]) d.trace = c.boolean(o["trace"], "outputs.trace");
       if (o["route"]) d.route = c.boolean(o["route"], "outputs.route");
+      if (o["moves"]) d.moves = c.boolean(o["moves"], "outputs.moves");
     });
   }
   const std::vector<std::string> scenario_keys = schema.keys();

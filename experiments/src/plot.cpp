@@ -27,6 +27,7 @@
 
 #include "pickopt/core/file_output.hpp"
 #include "pickopt/core/text_io.hpp"
+#include "pickopt/experiments/move_study.hpp"
 #include "pickopt/experiments/report.hpp"
 
 extern char** environ;
@@ -784,6 +785,131 @@ Plot route_plot(const std::vector<json>& rows, const RouteRequest& req, const st
     keys.push_back("keyentry with points pt 9 ps 2.4 lc rgb '#009E73' title 'end'");
   c += "plot NaN notitle, " + join(keys, ", \\\n     ") + "\n";  // (a key of keyentry items alone trips an assertion in gnuplot 5.4)
   c += "unset multiplot\n";
+  plot.commands = c;
+  return plot;
+}
+
+// ---- moves: energy predictors against the dynamics model (issue 11) ----------------------------------------------
+
+Plot moves_plot(const std::vector<json>& rows, const MovesRequest& req, const std::string& source) {
+  std::vector<std::string> methods;
+  std::vector<json> picked;
+  for (const auto& r : rows) {
+    if (!is_ok(r) || !r.contains("method") || !r["method"].is_string()) continue;
+    const std::string m = r["method"].get<std::string>();
+    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+    if (m == req.method) picked.push_back(r);
+  }
+  if (picked.empty())
+    throw InputError({"command line", 0, "--method"}, req.method,
+                     methods.empty() ? "the rows have no ok run of the moves task" : "no ok row of this predictor" + did_you_mean(req.method, methods),
+                     methods.empty() ? "a run directory of a moves descriptor" : join(methods, ", "));
+  std::vector<json> with;
+  for (const auto& r : picked)
+    if (r.contains("move_values")) with.push_back(r);
+  if (with.empty())
+    throw InputError({source, 0, "move_values"}, run_id(picked.front()), "the rows of " + req.method + " have no per-move values",
+                     "rows of a descriptor run with outputs: {moves: true}");
+  Plot plot;
+  if (with.size() < picked.size()) plot.notes.push_back(fmt::format("{} row(s) of {} without move_values left out", picked.size() - with.size(), req.method));
+  // Scenario groups: problem.source, then the problem columns that vary among the rows of that source.
+  auto source_of = [](const json& r) { return r.contains("problem.source") ? cell_text(r["problem.source"]) : std::string("moves"); };
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;  // source -> column -> values
+  for (const auto& r : with)
+    for (auto it = r.begin(); it != r.end(); ++it)
+      if (it.key().rfind("problem.", 0) == 0 && it.key() != "problem.source") values[source_of(r)][it.key()].insert(cell_text(it.value()));
+  std::vector<std::string> labels;
+  std::vector<std::vector<const json*>> groups;
+  for (const auto& r : with) {
+    std::string label = source_of(r);
+    std::vector<std::string> parts;
+    for (const auto& [col, vals] : values[source_of(r)])
+      if (vals.size() > 1 && r.contains(col)) parts.push_back(short_name(col) + " = " + cell_text(r[col]));
+    if (!parts.empty()) label += ", " + join(parts, ", ");
+    const auto at = std::find(labels.begin(), labels.end(), label);
+    if (at == labels.end()) {
+      labels.push_back(label);
+      groups.push_back({&r});
+    } else {
+      groups[static_cast<std::size_t>(at - labels.begin())].push_back(&r);
+    }
+  }
+  const std::string unit = with.front().value("value_unit", std::string());
+  plot.data = comment(fmt::format("pickopt plot moves: predictor {} ({}); one block per scenario: value energy_j energy_reverse_j time_s",
+                                  req.method, unit));
+  double max_value = 0, max_energy = 0;
+  std::vector<std::string> left_titles, right_titles;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<double> v, e, er;
+    std::string block;
+    for (const json* r : groups[g]) {
+      const json& mv = (*r)["move_values"];
+      const InputError::Where where{source, 0, "move_values"};
+      const std::string id = run_id(*r);
+      if (!mv.is_object()) throw InputError(where, id, "the run's move_values is not an object", "{value: [...], energy_j: [...], ...}");
+      const char* keys[] = {"value", "energy_j", "energy_reverse_j", "time_s"};
+      for (const char* k : keys)
+        if (!mv.contains(k) || !mv[k].is_array() || mv[k].size() != mv["value"].size())
+          throw InputError(where, id, std::string("move_values.") + k + " is missing or not one number per move", "the rows pickopt run writes");
+      for (std::size_t i = 0; i < mv["value"].size(); ++i) {
+        double x[4];
+        for (int k = 0; k < 4; ++k) x[k] = finite_number(mv[keys[k]][i], where, id, fmt::format("move_values.{}[{}]", keys[k], i));
+        v.push_back(x[0]);
+        e.push_back(x[1]);
+        er.push_back(x[2]);
+        max_value = std::max(max_value, x[0]);
+        max_energy = std::max({max_energy, x[1], x[2]});
+        block += fmt::format("{} {} {} {}\n", num(x[0]), num(x[1]), num(x[2]), num(x[3]));
+      }
+    }
+    auto r_text = [](double r) { return std::isfinite(r) ? fmt::format("{:.2f}", r) : std::string("undefined"); };
+    const double r_value = pearson_r(v, e), r_reverse = pearson_r(e, er);
+    plot.data += (g ? "\n\n" : "") +
+                 comment(fmt::format("scenario {}: {}; {} runs, {} moves; pooled r(value, E) = {}, r(E(A->B), E(B->A)) = {}", g + 1, labels[g],
+                                     groups[g].size(), v.size(), num(r_value), num(r_reverse))) +
+                 block;
+    left_titles.push_back(fmt::format("{} ({} moves): r = {}", labels[g], v.size(), r_text(r_value)));
+    right_titles.push_back(fmt::format("{} ({} moves): r = {}", labels[g], v.size(), r_text(r_reverse)));
+  }
+  const std::string xlabel = req.method == "ma-proxy" ? "Ma proxy Σ w_i |Δθ_i| (weight × deg)"
+                             : req.method == "time"   ? "motion time (s)"
+                             : req.method == "rotation" ? "joint rotation Σ |Δθ_i| (deg)"
+                                                        : with_unit(req.method, unit);
+  const std::string experiment = with.front().value("experiment", std::string());
+  const std::size_t key_rows = groups.size();
+  plot.width_in = 7.0;
+  plot.height_in = 3.1 + 1.25 * 8 / 72 * static_cast<double>(key_rows + 1);
+  const ValueAxis xa = value_axis(0, max_value, 5, true), ea = value_axis(0, max_energy, 5, true);
+  std::string c = kBaseStyle;
+  c += "set border 3 lw 0.6\nch = 1.25 * PICKOPT_FONT_PT / 72.0 / PICKOPT_HEIGHT_IN\n";
+  c += fmt::format("key_h = ({} + 1.2) * ch\n", key_rows + 1);
+  c += fmt::format("set multiplot title {}{}\n",
+                   quote(req.labels.title.empty() ? (experiment.empty() ? std::string("energy predictors") : experiment) : req.labels.title),
+                   req.labels.title.empty() ? " noenhanced" : "");
+  // Two panels of the same size, each with its key in a strip under it (screen fractions from the print size).
+  c += "set lmargin at screen 0.08\nset rmargin at screen 0.47\nset bmargin at screen key_h + 3.2 * ch\nset tmargin at screen 1 - 3.8 * ch\n";
+  c += "set key at screen 0.275, 0.004 center bottom vertical maxrows " + std::to_string(key_rows) + " reverse Left samplen 1 spacing 1.0 width -2\n";
+  c += "set title 'predictor against the dynamics energy' noenhanced\n";
+  c += "set xlabel " + quote(req.labels.xlabel.empty() ? xlabel : req.labels.xlabel) + "\n";
+  c += "set ylabel " + quote(req.labels.ylabel.empty() ? "dynamics energy E(A→B) (J)" : req.labels.ylabel) + "\n";
+  c += xa.commands("x") + ea.commands("y");
+  std::vector<std::string> plots;
+  for (std::size_t g = 0; g < groups.size(); ++g)  // key marks larger than the data's
+    plots.push_back(fmt::format("keyentry with points pt 7 ps 0.8 lc rgb '{}' title {} noenhanced", colour(g), quote(left_titles[g])));
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    plots.push_back(fmt::format("$data index {} using 1:2 with points pt 7 ps 0.28 lc rgb '{}' notitle", g, colour(g)));
+  c += "plot " + join(plots, ", \\\n     ") + "\n";
+  c += "set lmargin at screen 0.58\nset rmargin at screen 0.97\n";
+  c += "set key at screen 0.775, 0.004 center bottom vertical maxrows " + std::to_string(key_rows + 1) + " reverse Left samplen 1 spacing 1.0 width -2\n";
+  c += "set title 'the same pair both ways (gravity)' noenhanced\nset xlabel 'E(A→B) (J)'\nset ylabel 'E(B→A) (J)'\n";
+  c += ea.commands("x") + ea.commands("y");
+  plots.clear();
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    plots.push_back(fmt::format("keyentry with points pt 7 ps 0.8 lc rgb '{}' title {} noenhanced", colour(g), quote(right_titles[g])));
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    plots.push_back(fmt::format("$data index {} using 2:3 with points pt 7 ps 0.28 lc rgb '{}' notitle", g, colour(g)));
+  plots.push_back("x with lines lw 0.8 dt 2 lc rgb '#404040' title 'E(A→B) = E(B→A)'");
+  c += "plot " + join(plots, ", \\\n     ") + "\nunset multiplot\n";
   plot.commands = c;
   return plot;
 }

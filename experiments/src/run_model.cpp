@@ -236,6 +236,7 @@ RunPlan make_plan(const ExperimentDescriptor& d) {
                    {"outputs", {{"trace", d.trace}, {"route", d.route}}},
                    {"entries", entries},
                    {"runs", plan.runs.size()}};
+  if (d.moves) plan.resolved["outputs"]["moves"] = true;  // only when asked: older run directories stay resumable
   if (d.task == "sequence" || d.task == "plan") {
     const auto& b = d.entries.front().run.budget;
     plan.resolved["budget"] = {{"max_evaluations", b.max_evaluations}, {"max_time_s", b.max_time_s}};

@@ -231,7 +231,8 @@ std::optional<json> execute_run(const RunPlan& plan, const PlannedRun& run, cons
   json row = config_columns(c);
   row["run_id"] = run.id;
   row["seed"] = c["master_seed"];
-  const RunRequest request{c, run.settings, c["master_seed"].get<std::uint64_t>(), run.stream, cancel, plan.descriptor.trace, plan.descriptor.route};
+  const RunRequest request{c, run.settings, c["master_seed"].get<std::uint64_t>(), run.stream, cancel, plan.descriptor.trace, plan.descriptor.route,
+                           plan.descriptor.moves};
   try {
     const auto fields = plan.descriptor.task_impl().execute(prepared, request);
     if (!fields) return std::nullopt;

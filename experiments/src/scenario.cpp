@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <fmt/format.h>
 
 #include "pickopt/core/errors.hpp"
@@ -113,12 +114,21 @@ bool ScenarioSchema::applies(const Scenario& s, const ScenarioParam& p) const {
   const std::string g = group_of(p.key);
   if (!g.empty() && g != s.source) return false;
   if (!p.only_sources.empty() && std::find(p.only_sources.begin(), p.only_sources.end(), s.source) == p.only_sources.end()) return false;
-  if (p.when_key.empty()) return true;
-  const auto it = s.values.find(p.when_key);
-  std::string v;
-  if (it != s.values.end()) v = value_text(it->second);
-  else if (const ScenarioParam* w = find(p.when_key)) v = w->default_value;
-  return std::find(p.when_values.begin(), p.when_values.end(), v) != p.when_values.end();
+  return !failed_condition(s, p).has_value();
+}
+
+std::optional<ScenarioParam::Condition> ScenarioSchema::failed_condition(const Scenario& s, const ScenarioParam& p) const {
+  auto holds = [&](const std::string& key, const std::vector<std::string>& values) {
+    const auto it = s.values.find(key);
+    std::string v;
+    if (it != s.values.end()) v = value_text(it->second);
+    else if (const ScenarioParam* w = find(key)) v = w->default_value;
+    return std::find(values.begin(), values.end(), v) != values.end();
+  };
+  if (!p.when_key.empty() && !holds(p.when_key, p.when_values)) return ScenarioParam::Condition{p.when_key, p.when_values};
+  for (const auto& c : p.also_when)
+    if (!holds(c.key, c.values)) return c;
+  return std::nullopt;
 }
 
 void ScenarioSchema::set(Scenario& s, const std::string& key, const std::string& text, const InputError::Where& where) const {
@@ -202,8 +212,10 @@ void ScenarioSchema::resolve(Scenario& s) const {
         why = "this parameter does not apply to the source '" + s.source + "'";
         fix = "remove it (it applies to " + join(p.only_sources, ", ") + ")";
       } else {
-        why = "this parameter applies only when problem." + p.when_key + " is " + join(p.when_values, " or ");
-        fix = "remove it, or set problem." + p.when_key;
+        const auto c = failed_condition(s, p);
+        const std::string key = c ? c->key : p.when_key;
+        why = "this parameter applies only when problem." + key + " is " + join(c ? c->values : p.when_values, " or ");
+        fix = "remove it, or set problem." + key;
       }
       throw InputError(s.where_of(p.key), value_text(s.value(p.key)), why, fix);
     }

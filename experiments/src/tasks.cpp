@@ -1,4 +1,4 @@
-// The shipped experiment tasks (task.hpp): sequence, calibrate, handeye, workspace. Each declares its scenario
+// The shipped experiment tasks (task.hpp): sequence, calibrate, handeye, workspace, plan, moves. Each declares its scenario
 // parameters once, builds a scenario once, and turns one resolved run into one row.
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -17,8 +17,10 @@
 #include "pickopt/core/picking.hpp"
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/experiments/cost_models.hpp"
+#include "pickopt/experiments/move_study.hpp"
 #include "pickopt/experiments/plan.hpp"
 #include "pickopt/experiments/problem_source.hpp"
+#include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/solve_runs.hpp"
 #include "pickopt/experiments/task.hpp"
 #include "pickopt/solvers/bounds.hpp"
@@ -152,6 +154,16 @@ RobotModel scenario_robot(const Scenario& s, const std::string& key) {
   } catch (const InputError& e) {
     throw InputError(s.where_of(key), s.text(key), "unknown robot", "a shipped robot name or a robot YAML file (" + std::string(e.what()) + ")");
   }
+}
+
+/// A scene's approach, pre-pick offset, drop-off and initial configuration from the scenario keys of the same names
+/// (plan and moves); the robot must be set.
+void scene_options_from(const Scenario& s, PickScene& scene) {
+  scene.approach = s.text("approach") == "vertical-up" ? Approach::VerticalUp : Approach::Horizontal;
+  scene.pre_pick_offset_m = s.real("pre_pick_offset_m");
+  if (const auto d = parse_drop_off_text(s.text("drop_off_m"), s.where_of("drop_off_m"))) scene.drop_offs.push_back({"drop-off", *d});
+  scene.initial = s.has("initial_deg") ? parse_joint_degrees_text(s.text("initial_deg"), scene.robot.dof(), s.where_of("initial_deg"))
+                                       : JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
 }
 
 // ---- sequence ------------------------------------------------------------------------------------------------
@@ -767,12 +779,8 @@ class PlanTask final : public Task {
       fill_generator(s, spec);
       scene.fruits = generate_fruits(spec);
     }
-    scene.approach = s.text("approach") == "vertical-up" ? Approach::VerticalUp : Approach::Horizontal;
-    scene.pre_pick_offset_m = s.real("pre_pick_offset_m");
+    scene_options_from(s, scene);
     scene.dwell_s = s.real("dwell_s");
-    if (const auto d = parse_drop_off_text(s.text("drop_off_m"), s.where_of("drop_off_m"))) scene.drop_offs.push_back({"drop-off", *d});
-    scene.initial = s.has("initial_deg") ? parse_joint_degrees_text(s.text("initial_deg"), scene.robot.dof(), s.where_of("initial_deg"))
-                                         : JointVector::Zero(static_cast<Eigen::Index>(scene.robot.dof()));
     check_pick_scene(scene, s.where_of(s.source == "generate" ? "generate.fruits" : "fruits"));
     return p;
   }
@@ -833,6 +841,198 @@ class PlanTask final : public Task {
   }
 };
 
+
+// ---- moves (energy predictors against the dynamics model, issue 11) ---------------------------------------------
+
+struct MovesPrepared final : Prepared {
+  RobotModel robot;
+  bool picking = false;
+  PickScene scene;    ///< picking: the scene the moves come from
+  PickCycles cycles;  ///< picking: its reachable cycles
+};
+
+/// The scene keys of the moves task that a scene file gives itself (refused beside `scene`).
+const std::vector<std::string>& moves_scene_keys() {
+  static const std::vector<std::string> keys{"robot", "approach", "pre_pick_offset_m", "drop_off_m", "initial_deg"};
+  return keys;
+}
+
+class MovesTask final : public Task {
+ public:
+  static constexpr const char* kName = "moves";
+  static constexpr const char* kSummary =
+      "energy predictors (Ma's weighted rotation, motion time) against the dynamics model on random or picking moves: correlations, A->B vs B->A";
+  using Options = NoOptions;
+  explicit MovesTask(Options) {}
+
+  std::string name() const override { return kName; }
+  std::string method_key() const override { return "method"; }
+  std::string method_kind() const override { return "move predictor"; }
+  std::vector<std::string> headline_metrics() const override {
+    return {"r_energy", "r_time_energy", "partial_r_given_time", "r_reverse", "energy_mean_j", "negative_work_share", "runtime_s"};
+  }
+  std::vector<MethodInfo> methods() const override {
+    std::vector<MethodInfo> out;
+    for (const auto& n : move_predictor_names()) out.push_back({n, move_predictor_summary(n), {}});
+    return out;
+  }
+  void check_method(const std::string& method, const Settings& settings, const InputError::Where& fallback) const override {
+    const auto names = move_predictor_names();
+    if (std::find(names.begin(), names.end(), method) == names.end())
+      throw InputError(fallback, method, "unknown move predictor" + did_you_mean(method, names), fmt::format("{}", fmt::join(names, ", ")));
+    if (!settings.empty()) throw InputError(settings.front().where, settings.front().key, method + " has no options", "no set:");
+  }
+  const ScenarioSchema& scenario() const override {
+    static const ScenarioSchema schema = [] {
+      auto picking = [](ScenarioParam p) {  // applies only to picking moves (and to its own condition, if any)
+        if (p.when_key.empty()) return when(std::move(p), "source", {"picking"});
+        p.also_when.push_back({"source", {"picking"}});
+        return p;
+      };
+      std::vector<ScenarioParam> params{
+          choice("source", "random", {"random", "picking"},
+                 "the moves: random configurations inside the joint limits, or the segments of a picking scene (start, approach, deliver, between)"),
+          param("robot", Type::Text, "aubo_i5", "a shipped robot name or a robot YAML file, with inertials (the dynamics reference needs them); a scene file gives its own"),
+          integer("moves", "200", 3, 1000000, "moves per run, each evaluated A -> B and B -> A"),
+          when(real("range_deg", "360", 0, true, "random: each joint uniform within this of the middle of its limits (360: the whole limits)", 360),
+               "source", {"random"}),
+          picking(param("scene", Type::File, "", "a scene YAML (robot, fruits, approach, drop-off, initial_deg); without it the generated scene below")),
+      };
+      for (auto p : with_generator_params({}, "0.5", "0.4")) {
+        if (p.key == "generate.fruits") {  // a generated scene is the picking default: no key is required
+          p.required = false;
+          p.default_value = "20";
+        }
+        params.push_back(picking(std::move(p)));
+      }
+      for (auto p : std::vector<ScenarioParam>{
+               choice("approach", "horizontal", {"horizontal", "vertical-up"}, "tool approach at the fruit (Ma 3.1 horizontal; Zhang Fig. 21b vertical-up)"),
+               real("pre_pick_offset_m", "0.02", 0, false, "pre-pick distance along the approach (Ma: 1-3 cm indoors)", 10),
+               param("drop_off_m", Type::Text, "0,-0.385,0.3", "drop-off x,y,z in m (tool down), or none: continuous picking"),
+               param("initial_deg", Type::Text, "", "initial joint angles in degrees, comma-separated (empty: all zeros, Ma 4.2.1)"),
+               choice("branch", "nearest", {"nearest", "random"},
+                      "the target waypoint's IK branch: the nearest (least sum |dtheta|) to the start, or any; the start's is drawn"),
+               real("k", "10", 1, false, "Ma eq. 3: the approach segment at the joint speed limits / k", 1e6),
+           })
+        params.push_back(picking(std::move(p)));
+      params.push_back(choice("profile", "trapezoid", {"trapezoid", "s-curve"}, "joint velocity profile of every move"));
+      params.push_back(real("speed_scale", "1", 0, true, "multiplier of every joint's velocity limit", 1));
+      params.push_back(choice("regeneration", "shared-bus", {"shared-bus", "per-joint"},
+                              "the dynamics reference's braking power: shared DC bus (clip the sum at 0) or per joint (clip each)"));
+      params.push_back(param("idle_power", Type::Bool, "true", "the dynamics reference includes the robot's idle power P0 (idle_power_w)"));
+      return ScenarioSchema(std::move(params));
+    }();
+    return schema;
+  }
+
+  std::shared_ptr<const Prepared> prepare(const Scenario& s, std::vector<std::string>*) const override {
+    auto p = std::make_shared<MovesPrepared>();
+    p->picking = s.text("source") == "picking";
+    if (p->picking && s.has("scene")) {
+      for (const auto& [key, where] : s.where)  // a scene file says all of these itself
+        if (key.rfind("generate.", 0) == 0 || std::find(moves_scene_keys().begin(), moves_scene_keys().end(), key) != moves_scene_keys().end())
+          throw InputError(where, key, "the scene file " + s.text("scene") + " gives the robot, fruits, approach, drop-off and initial configuration itself",
+                           "remove problem." + key + ", or remove problem.scene (a generated scene)");
+      p->scene = read_pick_scene(s.text("scene"));
+      p->robot = p->scene.robot;
+    } else {
+      p->robot = scenario_robot(s, "robot");
+    }
+    try {
+      const energy::DynamicsEnergyModel check(p->robot);  // the reference needs inertials: refused here, not in every run
+    } catch (const InputError& e) {
+      const std::string key = p->picking && s.has("scene") ? "scene" : "robot";
+      throw InputError(s.where_of(key), s.text(key), "the robot cannot be simulated (" + std::string(e.what()) + ")",
+                       "a robot with link inertials, e.g. aubo_i5 or rocr6");
+    }
+    if (!p->picking) return p;
+    if (!s.has("scene")) {
+      PickScene& scene = p->scene;
+      scene.source = s.where_of("generate.fruits").file;
+      scene.robot = p->robot;
+      ProblemSpec spec;
+      fill_generator(s, spec);
+      scene.fruits = generate_fruits(spec);
+      scene_options_from(s, scene);
+      check_pick_scene(scene, s.where_of("generate.fruits"));
+    }
+    p->cycles = build_pick_cycles(p->scene);
+    if (p->cycles.cycles.empty())
+      throw InputError(s.where_of(s.has("scene") ? "scene" : "generate.fruits"), s.has("scene") ? s.text("scene") : std::to_string(s.count("generate.fruits")),
+                       fmt::format("no fruit of the scene is reachable ({} unreachable, e.g. {}: {})", p->cycles.unreachable.size(),
+                                   p->cycles.unreachable.empty() ? "-" : p->cycles.unreachable.front().id,
+                                   p->cycles.unreachable.empty() ? "no fruits" : p->cycles.unreachable.front().reason),
+                       "a scene with reachable fruits");
+    return p;
+  }
+
+  std::optional<json> execute(const Prepared& prepared, const RunRequest& q) const override {
+    const auto& p = static_cast<const MovesPrepared&>(prepared);
+    const json& c = q.config;
+    const json& sc = c["problem"];
+    const std::string method = c["method"].get<std::string>();
+    const auto t0 = std::chrono::steady_clock::now();
+    energy::MotionOptions motion;
+    motion.profile = sc["profile"].get<std::string>() == "s-curve" ? energy::MotionProfile::SCurve : energy::MotionProfile::Trapezoid;
+    motion.speed_scale = sc["speed_scale"].get<double>();
+    energy::EnergyOptions reference;
+    reference.regeneration = sc["regeneration"].get<std::string>() == "per-joint" ? energy::Regeneration::PerJoint : energy::Regeneration::SharedBus;
+    reference.idle_power = sc["idle_power"].get<bool>();
+    // Paired batches: the moves come from the scenario and the repetition only, so every predictor of an experiment
+    // is scored on the same moves (as the calibrate task's data); other scenarios or repetitions draw other moves.
+    Rng rng = Rng::for_run(q.seed, fnv1a64(json{{"problem", sc}, {"repetition", c["repetition"]}}.dump()));
+    const std::size_t count = sc["moves"].get<std::size_t>();
+    std::vector<JointMove> moves;
+    if (p.picking) {
+      PickingMoveOptions o;
+      o.branch = sc["branch"].get<std::string>() == "random" ? BranchChoice::Random : BranchChoice::Nearest;
+      o.speed_ratio_k = sc["k"].get<double>();
+      moves = picking_moves(p.scene, p.cycles, o, count, motion, rng);
+    } else {
+      moves = random_moves(p.robot, sc["range_deg"].get<double>(), count, motion, rng);
+    }
+    const MoveStudy st = study_moves(p.robot, moves, method, reference);
+    if (q.cancel && q.cancel->load()) return std::nullopt;
+    json row{{"status", "ok"},
+             {"moves", st.moves.size()},
+             {"value_unit", move_predictor_unit(method)},
+             {"energy_mean_j", st.energy_mean_j},
+             {"energy_min_j", st.energy_min_j},
+             {"energy_max_j", st.energy_max_j},
+             {"time_mean_s", st.time_mean_s},
+             {"negative_work_share", st.negative_work_share}};
+    if (p.picking) {
+      row["fruits_reachable"] = p.cycles.cycles.size();
+      row["unreachable"] = p.cycles.unreachable.size();
+    }
+    std::vector<std::string> undefined;
+    const std::pair<const char*, double> correlations[] = {
+        {"r_energy", st.r_energy},           {"r_time_energy", st.r_time_energy}, {"r_value_time", st.r_value_time},
+        {"partial_r_given_time", st.partial_r_given_time}, {"r_per_second", st.r_per_second}, {"r_reverse", st.r_reverse},
+        {"r_asymmetry_work", st.r_asymmetry_work}};
+    for (const auto& [key, r] : correlations) {
+      if (std::isfinite(r)) row[key] = r;
+      else undefined.push_back(key);
+    }
+    if (!undefined.empty())
+      row["message"] = fmt::format("undefined (a constant sample, or the predictor determined by the time): {}", fmt::join(undefined, ", "));
+    if (q.moves) {
+      json kind = json::array(), value = json::array(), time = json::array(), e = json::array(), er = json::array(), w = json::array();
+      for (const auto& m : st.moves) {
+        kind.push_back(m.kind);
+        value.push_back(m.value);
+        time.push_back(m.time_s);
+        e.push_back(m.energy_j);
+        er.push_back(m.energy_reverse_j);
+        w.push_back(m.work_j);
+      }
+      row["move_values"] = {{"kind", kind}, {"value", value}, {"time_s", time}, {"energy_j", e}, {"energy_reverse_j", er}, {"work_j", w}};
+    }
+    row["runtime_s"] = elapsed_s(t0);
+    return row;
+  }
+};
+
 }  // namespace
 
 const TaskRegistry& tasks() {
@@ -843,6 +1043,7 @@ const TaskRegistry& tasks() {
     r.add<HandEyeTask>();
     r.add<WorkspaceTask>();
     r.add<PlanTask>();
+    r.add<MovesTask>();
     return r;
   }();
   return registry;

@@ -37,7 +37,7 @@ json without_runtime(std::vector<json> rows) {
 TEST(Tasks, RegistryListsTheShippedTasksAndRefusesUnknownNames) {
   std::vector<std::string> names;
   for (const auto& t : tasks().list()) names.push_back(t.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace", "plan"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace", "plan", "moves"}));
   try {
     parse_descriptor("name: t\ntask: calibrat\nentries: [{method: rigid-svd}]\n", "t.yaml");
     ADD_FAILURE() << "accepted";
@@ -54,7 +54,8 @@ TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
       {"calibrate", "problem: {synthetic: {pairs: 12}}\n"},
       {"handeye", "problem: {synthetic: {pairs: 10}}\n"},
       {"workspace", "problem: {robot: aubo_i5}\n"},
-      {"plan", "problem: {generate: {fruits: 5}}\n"}};
+      {"plan", "problem: {generate: {fruits: 5}}\n"},
+      {"moves", "problem: {moves: 10}\n"}};
   for (const auto& info : tasks().list()) {
     const auto task = tasks().create(info.name);
     for (const auto& m : task->methods()) {
@@ -67,6 +68,7 @@ TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
       ASSERT_EQ(rows[0]["status"], "ok") << rows[0].dump();
       for (const auto& metric : task->headline_metrics()) {
         if (metric == "outliers_missed" || (metric == "cost" && info.name != "sequence")) continue;
+        if (metric == "partial_r_given_time" && m.name == "time") continue;  // undefined: the time given the time
         EXPECT_TRUE(rows[0].contains(metric) && rows[0][metric].is_number()) << metric << " in " << rows[0].dump();
       }
     }

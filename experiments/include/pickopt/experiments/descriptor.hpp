@@ -7,7 +7,7 @@
 //   task: sequence                  # sequence (default) | calibrate | handeye | workspace (task.hpp, tasks.cpp)
 //   problem: {generate: {fruits: 20, radius_m: 0.8, height_m: 0.6, seed: 2024}, metric: 2d, end: closed}
 //   seed: 1                         # master seed: run streams are Rng::for_run(seed, run id hash)
-//   outputs: {trace: true, route: true}               # optional extra row fields
+//   outputs: {trace: true, route: true}               # optional extra row fields (moves: true for the moves task)
 //   sweep: {grid: {problem.generate.seed: [1, 2]}}    # optional, crossed with every entry's own sweep
 //   entries:
 //     - label: SA
@@ -62,6 +62,7 @@ struct ExperimentDescriptor {
   std::string reference;  ///< label of the entry whose best cost is the reference for gaps ("" = none)
   bool trace = false;     ///< outputs.trace: rows carry the convergence trace
   bool route = false;     ///< outputs.route: rows carry the route (labels and coordinates)
+  bool moves = false;     ///< outputs.moves: rows of the moves task carry every move's values
   const Task& task_impl() const;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Figures with gnuplot: parameter trends of a run directory (Zhang et al. 2024 Figs. 16-18), SA convergence
-// (Fig. 20), routes (Figs. 19 and 24) and calibration residuals. A Plot is its data (gnuplot data blocks, the
+// (Fig. 20), routes (Figs. 19 and 24), energy predictors against the dynamics model (moves) and calibration
+// residuals. A Plot is its data (gnuplot data blocks, the
 // numbers a reader can check) and the commands that draw it; rendering pipes one self-contained script (terminal
 // and size, the data as the datablock $data, the commands) to gnuplot and writes the image gnuplot prints through
 // write_file_atomically, so a failed plot leaves no file. Sizes are print sizes: a figure is one paper column wide
@@ -121,6 +122,20 @@ struct RouteRequest {
 /// `outputs: {route: true}`) or a malformed one; at --run-id / --entry (DIR when every entry is shown) for more
 /// than kMaxRoutePanels runs.
 Plot route_plot(const std::vector<nlohmann::json>& rows, const RouteRequest& request, const std::string& source = "rows");
+
+struct MovesRequest {
+  std::string method = "ma-proxy";  ///< the predictor on the x axis of the left panel (the rows' `method`)
+  PlotLabels labels;
+};
+
+/// The moves task (issue 11), two panels side by side (7 in): the predictor's value of every move against its dynamics
+/// energy E(A -> B), and E(A -> B) against E(B -> A) of the same pair on equal axes with the line of equal energy;
+/// one colour per move scenario (problem.source and the problem columns that vary within it), the repetitions
+/// pooled, each with its pooled Pearson r in the key. Data: one block per scenario, columns value, energy_j,
+/// energy_reverse_j, time_s. InputError at --method for a predictor no ok row has (the rows' predictors listed), at
+/// `source` (key move_values) when no row of it has per-move values (run with `outputs: {moves: true}`) or one is
+/// malformed.
+Plot moves_plot(const std::vector<nlohmann::json>& rows, const MovesRequest& request, const std::string& source = "rows");
 
 // ---- calibration residuals (`pickopt calibrate --format json`) -------------------------------------------------
 

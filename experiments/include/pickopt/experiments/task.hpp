@@ -3,8 +3,8 @@
 // the point-pair methods of `calibrate`, ...), declares its scenario parameters once (ScenarioSchema: type,
 // range, default, doc, which source they belong to), builds each distinct scenario once (prepare) and turns one
 // resolved run into one row of metrics (execute). Tasks are registered by name in the one registry template
-// (core/registry.hpp): `sequence`, `calibrate`, `handeye`, `workspace` (tasks.cpp); later issues add `plan` and
-// `allocate` the same way.
+// (core/registry.hpp): `sequence`, `calibrate`, `handeye`, `workspace`, `plan`, `moves` (tasks.cpp); later issues
+// add `allocate` the same way.
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -36,6 +36,13 @@ struct ScenarioParam {
   bool required = false;          ///< must be given when its source is chosen
   std::string when_key;           ///< applies only when the parameter when_key has one of when_values
   std::vector<std::string> when_values;
+  /// Further conditions of the same kind, all of which must hold as well (e.g. a generator parameter that applies
+  /// to one shape and to one move source: the moves task).
+  struct Condition {
+    std::string key;
+    std::vector<std::string> values;
+  };
+  std::vector<Condition> also_when;
   std::vector<std::string> only_sources;  ///< applies only with one of these sources (empty: with any)
   std::string allowed() const;    ///< readable allowed values, e.g. "[1, 28104]", "> 0", "disc|rectangle"
 };
@@ -83,6 +90,8 @@ class ScenarioSchema {
  private:
   std::string group_of(const std::string& key) const;
   bool applies(const Scenario& s, const ScenarioParam& p) const;
+  /// The first condition of p (when_key, then also_when) that the scenario does not meet; nullopt when all hold.
+  std::optional<ScenarioParam::Condition> failed_condition(const Scenario& s, const ScenarioParam& p) const;
   std::vector<ScenarioParam> params_;
   std::vector<std::string> sources_;
   std::map<std::string, std::string> source_docs_;
@@ -109,6 +118,7 @@ struct RunRequest {
   const std::atomic<bool>* cancel = nullptr;
   bool trace = false;            ///< descriptor outputs.trace: the convergence trace in the row
   bool route = false;            ///< descriptor outputs.route: the route (labels and coordinates) in the row
+  bool moves = false;            ///< descriptor outputs.moves: the per-move values in the row (the moves task)
 };
 
 class Task {
