@@ -14,7 +14,7 @@ namespace pickopt::cli {
 namespace {
 
 struct PlanArgs {
-  std::string scene, robot, fruits, drop_off = "0,-0.385,0.3", approach, initial_deg, profile = "trapezoid", weights = "reference-power";
+  std::string scene, robot, fruits, drop_off = "0,-0.385,0.3", approach, initial_deg, profile = "trapezoid", weights = "reference-power", regeneration = "shared-bus";
   double pre_pick_offset_m = std::numeric_limits<double>::quiet_NaN(), dwell_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> sets;
   experiments::PlanRequest request;
@@ -61,6 +61,10 @@ void run_plan(PlanArgs& a, Output& out) {
   else if (a.profile == "s-curve") q.motion.profile = energy::MotionProfile::SCurve;
   else throw InputError(option_where("--profile"), a.profile, "unknown motion profile" + did_you_mean(a.profile, {"trapezoid", "s-curve"}),
                         "trapezoid, s-curve");
+  if (a.regeneration == "shared-bus") q.energy.regeneration = energy::Regeneration::SharedBus;
+  else if (a.regeneration == "per-joint") q.energy.regeneration = energy::Regeneration::PerJoint;
+  else throw InputError(option_where("--regeneration"), a.regeneration, "unknown regeneration" + did_you_mean(a.regeneration, {"shared-bus", "per-joint"}),
+                        "shared-bus, per-joint");
   if (a.weights == "reference-power") q.weights = energy::WeightNormalisation::ReferencePower;
   else if (a.weights == "sum") q.weights = energy::WeightNormalisation::Sum;
   else throw InputError(option_where("--weights"), a.weights, "unknown weight normalisation" + did_you_mean(a.weights, {"reference-power", "sum"}),
@@ -133,6 +137,7 @@ void add_plan_command(CLI::App& app, Output& out) {
   add_real_option(sub, "--k", a.request.speed_ratio_k, 1, 1e6, "Ma eq. 3: the pick segment runs at the joint speed limits / k (paper: 10)");
   add_real_option(sub, "--wear-inner-factor", a.request.wear.inner_factor, 0, 1e6,
                   "inner-rotor turns per output turn for the loss ratios (0 = each joint's gear ratio; Ma Table 9 implies 1000)");
+  sub->add_option("--regeneration", a.regeneration, "energy: shared-bus (braking joints feed the others; the summed power clipped at 0) or per-joint (each joint's mechanical power clipped at 0)")->capture_default_str();
   sub->add_option("--profile", a.profile, "joint velocity profile for the motion time: trapezoid or s-curve (needs jerk limits)")->capture_default_str();
   sub->add_option("--weights", a.weights, "joint weights: reference-power (Ma Table 3: P / 1000 W) or sum (P / sum P)")->capture_default_str();
   add_format_option(sub, a.format);

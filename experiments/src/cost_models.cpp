@@ -49,7 +49,7 @@ std::vector<CostModelInfo> make_models() {
   m.push_back({"energy", "electrical energy from rigid-body dynamics (KDL) along each synchronised move, plus the dwell held at the pick (needs a robot with inertials)", "J",
                nullptr, [](const JointCostContext& c) -> solvers::SegmentCost {
                  // one model per plan: the model keeps scratch space (not thread-safe), a plan is built on one thread
-                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot);
+                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot, c.energy);
                  const energy::MotionOptions approach = c.approach, pick = c.pick;
                  const double dwell = c.dwell_s;
                  return [model, approach, pick, dwell](const JointVector& a, const JointVector& b, solvers::Segment kind) {
@@ -61,7 +61,7 @@ std::vector<CostModelInfo> make_models() {
   // over the joints, in millionths of the rated life so that a move costs O(1) (solvers' tolerances are absolute)
   m.push_back({"wear", "gear damage summed over the joints: integral |n_in| |tau|^3 dt / (L_n n_N T_N^3) from rigid-body dynamics, in ppm of the rated life (needs inertials and rotor.rated_torque_nm)", "ppm rated life",
                nullptr, [](const JointCostContext& c) -> solvers::SegmentCost {
-                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot);
+                 std::shared_ptr<const energy::EnergyModel> model = energy::make_energy_model("dynamics", *c.robot, c.energy);
                  const auto gear = std::make_shared<const energy::GearDamageModel>(*c.robot, c.wear);
                  const energy::MotionOptions approach = c.approach, pick = c.pick;
                  return [model, gear, approach, pick](const JointVector& a, const JointVector& b, solvers::Segment kind) {

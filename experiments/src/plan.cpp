@@ -44,11 +44,11 @@ struct Segmenter {
 };
 
 PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const solvers::JointPlanProblem& p, const solvers::JointPlan& plan,
-                     const Segmenter& seg, const energy::WearOptions& wear_options) {
+                     const Segmenter& seg, const energy::WearOptions& wear_options, const energy::EnergyOptions& energy_options) {
   PlanTotals t;
   std::unique_ptr<energy::EnergyModel> model;  // the energy totals, when the robot description allows them
   try {
-    model = energy::make_energy_model("dynamics", scene.robot);
+    model = energy::make_energy_model("dynamics", scene.robot, energy_options);
     t.has_energy = true;
   } catch (const InputError& e) {
     t.energy_note = std::string("no energy: ") + e.what();
@@ -157,7 +157,7 @@ void check_plan_request(const PickScene& scene, const PlanRequest& q) {
   // the objective's own needs (inertials for energy, rated torques for wear), before any IK
   joint_cost_model(q.objective, q.objective_where)
       .joints({&scene.robot, energy::rated_power_weights(scene.robot, q.weights), q.motion,
-               energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where), scene.dwell_s, q.wear});
+               energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where), scene.dwell_s, q.wear, q.energy});
 }
 
 PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
@@ -166,6 +166,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   PlanOutcome out;
   out.method = q.method;
   out.objective = q.objective;
+  out.energy_options = q.energy;
   out.cycles = build_pick_cycles(scene);
   if (out.cycles.cycles.empty()) {
     std::string why;
@@ -174,7 +175,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   }
   const Segmenter seg{scene, energy::rated_power_weights(scene.robot, q.weights), q.motion,
                       energy::pick_segment_options(q.motion, q.speed_ratio_k, q.k_where)};
-  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s, q.wear};
+  const JointCostContext context{&scene.robot, seg.weights, seg.approach, seg.pick, scene.dwell_s, q.wear, q.energy};
   const CostModelInfo& objective = joint_cost_model(q.objective, q.objective_where);
   const int threads = q.threads > 0 ? q.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto problem = std::make_shared<const solvers::JointPlanProblem>(out.cycles, scene.initial,
@@ -210,7 +211,7 @@ PlanOutcome plan_picking(const PickScene& scene, const PlanRequest& q) {
   out.lower_bound = out.plan.lower_bound;
   out.evaluations = out.plan.evaluations;
   out.message = out.plan.message;
-  out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg, q.wear);
+  out.totals = totals_of(scene, out.cycles, *problem, out.plan, seg, q.wear, q.energy);
   for (const auto& v : out.plan.visits) out.exit_configs.push_back(problem->state_config(v.exit_state));
   out.path.push_back(scene.initial);
   for (std::size_t k = 0; k < out.plan.visits.size(); ++k) {
@@ -283,7 +284,8 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
   if (!o.message.empty()) j["message"] = o.message;
   if (o.totals.has_energy) {
     j["totals"]["energy_wh"] = o.totals.energy_wh;
-    j["totals"]["energy_model"] = "dynamics: rigid-body inverse dynamics (KDL), copper loss, idle power, shared-bus regeneration";
+    j["totals"]["energy_model"] = std::string("dynamics: rigid-body inverse dynamics (recursive Newton-Euler), copper loss, idle power, ") +
+                                  (o.energy_options.regeneration == energy::Regeneration::SharedBus ? "shared-bus regeneration" : "per-joint clipping (no regeneration)");
   } else {
     j["totals"]["energy_model"] = o.totals.energy_note;
   }

@@ -752,6 +752,8 @@ class PlanTask final : public Task {
                 real("wear_inner_factor", "0", 0, false,
                      "inner-rotor turns per output turn for the loss ratios (0: each joint's gear ratio; Ma Table 9 implies 1000)", 1e6),
                 choice("profile", "trapezoid", {"trapezoid", "s-curve"}, "joint velocity profile for the motion time"),
+                choice("regeneration", "shared-bus", {"shared-bus", "per-joint"},
+                       "energy: braking joints feed the others over a shared DC bus (clip the summed power at 0) or no exchange (clip each joint's mechanical power)"),
                 choice("weights", "reference-power", {"reference-power", "sum"}, "joint weights: P / 1000 W (Ma Table 3) or P / sum P"),
             },
             "0.5", "0.4"),
@@ -799,6 +801,7 @@ class PlanTask final : public Task {
     req.budget.cancel = q.cancel;
     req.speed_ratio_k = sc["k"].get<double>();
     req.wear.inner_factor = sc["wear_inner_factor"].get<double>();
+    req.energy.regeneration = sc["regeneration"].get<std::string>() == "per-joint" ? energy::Regeneration::PerJoint : energy::Regeneration::SharedBus;
     req.threads = 1;  // the runner runs the runs in parallel
     req.motion.profile = sc["profile"].get<std::string>() == "s-curve" ? energy::MotionProfile::SCurve : energy::MotionProfile::Trapezoid;
     req.weights = sc["weights"].get<std::string>() == "sum" ? energy::WeightNormalisation::Sum : energy::WeightNormalisation::ReferencePower;

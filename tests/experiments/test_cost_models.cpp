@@ -203,6 +203,22 @@ TEST_F(CostModelsCli, WearNeedsRatedTorquesAndSaysWhichJointLacksOne) {
   EXPECT_THAT(j["wear"]["gear_damage_model"].get<std::string>(), HasSubstr("rated_torque_nm"));
 }
 
+TEST_F(CostModelsCli, PerJointClippingCostsAtLeastTheSharedBusOnTheSamePlan) {
+  auto energy = [&](const std::string& regeneration) {
+    const auto r = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits_, "--regeneration", regeneration, "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json::object();
+  };
+  const json bus = energy("shared-bus"), joint = energy("per-joint");  // Ma's greedy on joint-weighted: the same plan
+  ASSERT_EQ(bus["order"], joint["order"]);
+  EXPECT_GE(joint["totals"]["energy_wh"].get<double>(), bus["totals"]["energy_wh"].get<double>());
+  EXPECT_THAT(joint["totals"]["energy_model"].get<std::string>(), HasSubstr("per-joint"));
+  const auto bad = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits_, "--regeneration", "shared"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--regeneration"));
+  EXPECT_THAT(bad.err, HasSubstr("shared-bus, per-joint"));
+}
+
 TEST_F(CostModelsCli, ObjectivesListsEveryModelWithItsSpaces) {
   const auto r = test::run_pickopt({"objectives", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

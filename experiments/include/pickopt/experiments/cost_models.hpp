@@ -32,6 +32,7 @@ struct JointCostContext {
   energy::MotionOptions approach, pick;   ///< approach and drop-off segments at V1, the pick segment at V1 / k
   double dwell_s = 0;                     ///< the end-effector's time at each fruit (held at the pick configuration)
   energy::WearOptions wear;               ///< the reduction factor of the wear measures (gear damage's input speed)
+  energy::EnergyOptions energy;           ///< the dynamics model's options (energy and wear)
 };
 
 struct CostModelInfo {

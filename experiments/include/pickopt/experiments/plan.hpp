@@ -17,6 +17,7 @@
 
 #include "pickopt/core/options.hpp"
 #include "pickopt/core/picking.hpp"
+#include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/motion_time.hpp"
 #include "pickopt/energy/wear.hpp"
@@ -47,6 +48,7 @@ struct PlanRequest {
   double speed_ratio_k = 10;           ///< Ma eq. 3: V1 = k V2 for the pick segment
   energy::WeightNormalisation weights = energy::WeightNormalisation::ReferencePower;
   energy::WearOptions wear;            ///< the inner rotor's factor (0: each joint's gear ratio; Ma Table 9 implies 1000)
+  energy::EnergyOptions energy;        ///< the dynamics energy model's options (regeneration, quadrature), for totals and objectives
   int threads = 0;                     ///< threads for the cost tables (0: every core); the plan is the same on any count
   InputError::Where method_where{"command line", 0, "--solver"};
   InputError::Where objective_where{"command line", 0, "--objective"};
@@ -76,6 +78,7 @@ struct PlanOutcome {
   std::vector<JointVector> exit_configs;  ///< per visit: the drop-off branch (or the pick branch without drop-off)
   PlanTotals totals;
   std::string method, objective;
+  energy::EnergyOptions energy_options;  ///< those the totals were computed with
   bool proven_optimal = false;           ///< for `objective`, over every order and branch
   double objective_value = 0;            ///< the plan's cost under the objective
   double lower_bound = -std::numeric_limits<double>::infinity();
