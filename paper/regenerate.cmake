@@ -289,6 +289,12 @@ if(FIGURES)
                --out ${OUT}/figures/energy_proxy_vs_dynamics.png --data-out ${OUT}/figures/energy_proxy_vs_dynamics.dat)
 endif()
 
+# ---- the objectives against each other (issue 11): each objective's proven-optimal plan priced in all the others --
+run_experiment(objectives_study embedded:objectives_study)
+pickopt_step("objectives study (LaTeX)" OUTPUT_FILE ${OUT}/tables/objectives_study.tex
+             ARGS report ${OUT}/runs/objectives_study --group-by problem.drop_off_m,problem.objective
+             --metrics distance_m,weighted_joint_cost,motion_time_s,energy_wh,gear_damage_ppm --format latex)
+
 # ---- TSPLIB benchmark: solvers against proven optima --------------------------------------------------------------
 if(EXISTS ${SHARED_DATA}/tsplib/optima.csv)
   if(SIZE STREQUAL "ci")

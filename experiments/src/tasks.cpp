@@ -828,6 +828,11 @@ class PlanTask final : public Task {
     if (std::isfinite(o.lower_bound)) row["lower_bound"] = o.lower_bound;
     if (!o.message.empty()) row["message"] = o.message;
     if (o.totals.has_energy) row["energy_wh"] = o.totals.energy_wh;
+    if (!o.totals.gear_damage.empty()) {  // life used, summed over the joints, in millionths (the wear objective's unit)
+      double sum = 0;
+      for (const double d : o.totals.gear_damage) sum += d;
+      row["gear_damage_ppm"] = 1e6 * sum;
+    }
     for (std::size_t i = 0; i < o.wear.size(); ++i) {  // Ma Table 9 in percent, per joint J1..Jn
       row[fmt::format("wear.J{}.outer_loss_pct", i + 1)] = 100 * o.wear[i].outer_loss_ratio;
       row[fmt::format("wear.J{}.inner_loss_pct", i + 1)] = 100 * o.wear[i].inner_loss_ratio;

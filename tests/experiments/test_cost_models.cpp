@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <set>
@@ -217,6 +218,33 @@ TEST_F(CostModelsCli, PerJointClippingCostsAtLeastTheSharedBusOnTheSamePlan) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--regeneration"));
   EXPECT_THAT(bad.err, HasSubstr("shared-bus, per-joint"));
+}
+
+TEST_F(CostModelsCli, TheObjectivesStudyHasEachObjectivesOptimumLeastInItsOwnColumn) {
+  const std::string out = path("study");
+  const auto r = test::run_pickopt({"run", "embedded:objectives_study", "--out", out, "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::map<std::string, std::map<std::string, json>> scenes;  // drop-off + scene seed -> objective -> row
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    if (entry.path().extension() != ".jsonl" || entry.path().filename().string().rfind("runs", 0) != 0) continue;
+    std::ifstream in(entry.path());
+    for (std::string line; std::getline(in, line);) {
+      const json row = json::parse(line);
+      ASSERT_EQ(row["status"], "ok") << line;
+      EXPECT_TRUE(row["proven_optimal"].get<bool>());
+      scenes[row["problem.drop_off_m"].get<std::string>() + "/" + row["problem.generate.seed"].dump()][row["objective"].get<std::string>()] = row;
+    }
+  }
+  ASSERT_EQ(scenes.size(), 8u);  // 2 drop-off settings x 4 scenes
+  const std::map<std::string, std::string> column{{"distance-3d", "distance_m"}, {"joint-weighted", "weighted_joint_cost"},
+                                                  {"time", "motion_time_s"}, {"energy", "energy_wh"}, {"wear", "gear_damage_ppm"}};
+  for (const auto& [scene, rows] : scenes) {
+    ASSERT_EQ(rows.size(), column.size()) << scene;
+    for (const auto& [objective, metric] : column) {
+      const double own = rows.at(objective)[metric].get<double>();
+      for (const auto& [other, row] : rows) EXPECT_LE(own, row[metric].get<double>() * (1 + 1e-6)) << scene << ": " << objective << " vs " << other;
+    }
+  }
 }
 
 TEST_F(CostModelsCli, ObjectivesListsEveryModelWithItsSpaces) {
