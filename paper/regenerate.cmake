@@ -277,6 +277,8 @@ pickopt_step("plan of 10 pears (JSON)" OUTPUT_FILE ${OUT}/data/ma2023_plan_pears
 if(FIGURES)
   pickopt_step("Figs. 11-13 (joint angles)" ARGS plot joints ${OUT}/data/ma2023_plan_pears10.json
                --out ${OUT}/figures/ma2023_fig11_joints.png --data-out ${OUT}/figures/ma2023_fig11_joints.dat)
+  pickopt_step("energy per move of the 10-pear plan" ARGS plot energy ${OUT}/data/ma2023_plan_pears10.json
+               --out ${OUT}/figures/ma2023_energy_per_move.png --data-out ${OUT}/figures/ma2023_energy_per_move.dat)
 endif()
 
 # ---- energy predictors against the dynamics model (issue 11): Ma's proxy and the motion time, AUBO-i5 moves ------

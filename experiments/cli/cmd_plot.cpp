@@ -183,6 +183,14 @@ void add_plot_command(CLI::App& app, Output& out) {
     sub->callback([&out] { draw(ex::joints_plot(ex::read_plan_json(file), a.labels), "joints", a, out); });
   }
   {
+    auto* sub = plot->add_subcommand("energy", "energy per move of a picking plan: approach, pick, dwell and drop-off of every fruit (J, dynamics model)");
+    static std::string file;
+    static FigureArgs a;
+    sub->add_option("file", file, "output of pickopt plan --format json (of a robot with inertials)")->required();
+    add_figure_options(sub, a);
+    sub->callback([&out] { draw(ex::energy_plot(ex::read_plan_json(file), a.labels), "energy", a, out); });
+  }
+  {
     auto* sub = plot->add_subcommand("residuals", "residual norm of every point pair (mm) of one or more calibrations");
     static std::vector<std::string> files;
     static ex::ResidualsRequest req;

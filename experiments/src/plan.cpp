@@ -66,20 +66,26 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
   }
   JointVector at = scene.initial;
   double fruit_j = 0, fruit_damage = 0;
-  auto add_energy = [&](const energy::MoveEnergy& e) {
+  std::vector<SegmentTotals> segments;
+  auto add_energy = [&](const char* kind, const energy::MoveEnergy& e) {
     fruit_j += e.energy_j;
-    if (!gear) return;
-    const JointVector d = gear->damage(e.cubic_load);
-    for (Eigen::Index i = 0; i < d.size(); ++i) t.gear_damage[static_cast<std::size_t>(i)] += d[i];
-    fruit_damage += d.sum();
+    SegmentTotals st{kind, e.duration_s, e.energy_j, 0};
+    if (gear) {
+      const JointVector d = gear->damage(e.cubic_load);
+      for (Eigen::Index i = 0; i < d.size(); ++i) t.gear_damage[static_cast<std::size_t>(i)] += d[i];
+      st.gear_damage = d.sum();
+      fruit_damage += st.gear_damage;
+    }
+    segments.push_back(st);
   };
   auto add = [&](const JointVector& to, solvers::Segment kind) {
     t.distance_m += seg.distance(at, to);
     t.weighted_joint_cost_rad += weighted_joint_distance(at, to, seg.weights);
     t.motion_time_s += seg.time(at, to, kind);
     if (model) {
-      add_energy(model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach));
-      if (kind == solvers::Segment::Pick && scene.dwell_s > 0) add_energy(model->hold(to, scene.dwell_s));
+      const char* name = kind == solvers::Segment::Pick ? "pick" : kind == solvers::Segment::Approach ? "approach" : "drop_off";
+      add_energy(name, model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach));
+      if (kind == solvers::Segment::Pick && scene.dwell_s > 0) add_energy("dwell", model->hold(to, scene.dwell_s));
     }
     at = to;
   };
@@ -87,12 +93,14 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
     const PickCycle& c = cycles.cycles[v.cycle];
     fruit_j = 0;
     fruit_damage = 0;
+    segments.clear();
     add(c.pre_pick.branches[static_cast<std::size_t>(v.pre_branch)], solvers::Segment::Approach);
     add(c.pick.branches[static_cast<std::size_t>(v.pick_branch)], solvers::Segment::Pick);
     if (!cycles.drop_offs.empty()) add(p.state_config(v.exit_state), solvers::Segment::DropOff);
     if (model) {
       t.fruit_energy_wh.push_back(fruit_j / 3600.0);
       t.energy_wh += fruit_j / 3600.0;
+      t.fruit_segments.push_back(segments);
     }
     if (gear) t.fruit_gear_damage.push_back(fruit_damage);
   }
@@ -255,6 +263,15 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
     if (!scene.drop_offs.empty()) f["drop_off"] = scene.drop_offs[c.drop_off].name;
     if (o.totals.has_energy) f["energy_wh"] = o.totals.fruit_energy_wh.at(fruits.size());
     if (!o.totals.gear_damage.empty()) f["gear_damage"] = o.totals.fruit_gear_damage.at(fruits.size());  // summed over the joints
+    if (o.totals.has_energy) {  // each move (and the dwell) as the dynamics model prices it: pickopt plot energy
+      json segs = json::array();
+      for (const auto& st : o.totals.fruit_segments.at(fruits.size())) {
+        json x{{"kind", st.kind}, {"time_s", st.time_s}, {"energy_j", st.energy_j}};
+        if (!o.totals.gear_damage.empty()) x["gear_damage"] = st.gear_damage;
+        segs.push_back(x);
+      }
+      f["segments"] = segs;
+    }
     fruits.push_back(f);
   }
   json unreachable = json::array();

@@ -952,8 +952,66 @@ PlanAngles read_plan_json(const std::string& path) {
     }
     if (wps.empty()) throw InputError({path, 0, key}, "", "no waypoint angles", allowed);
     p.waypoints_deg.push_back(wps);
+    if (f.contains("segments")) {  // optional: the dynamics model's energy of each move
+      const std::string sk = fmt::format("fruits[{}].segments", i);
+      const json& a = f["segments"];
+      if (!a.is_array() || a.size() > 8) throw InputError({path, 0, sk}, printable(a.dump(), 40), "not a list of at most 8 segments", allowed);
+      std::vector<std::pair<std::string, double>> segs;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        const std::string at = fmt::format("{}[{}]", sk, k);
+        if (!a[k].is_object() || !a[k].contains("kind") || !a[k]["kind"].is_string()) throw InputError({path, 0, at + ".kind"}, "", "missing", allowed);
+        const std::string kind = a[k]["kind"].get<std::string>();
+        if (kind != "approach" && kind != "pick" && kind != "dwell" && kind != "drop_off")
+          throw InputError({path, 0, at + ".kind"}, printable(kind, 40), "unknown segment", "approach, pick, dwell, drop_off");
+        if (!a[k].contains("energy_j") || !a[k]["energy_j"].is_number() || !std::isfinite(a[k]["energy_j"].get<double>()))
+          throw InputError({path, 0, at + ".energy_j"}, "", "missing or not a finite number", allowed);
+        segs.emplace_back(kind, a[k]["energy_j"].get<double>());
+      }
+      p.segment_energy_j.resize(i);  // fruits before without segments keep none
+      p.segment_energy_j.push_back(std::move(segs));
+    }
   }
+  if (!p.segment_energy_j.empty()) p.segment_energy_j.resize(p.waypoints_deg.size());
   return p;
+}
+
+Plot energy_plot(const PlanAngles& plan, const PlotLabels& labels) {
+  const bool missing = plan.segment_energy_j.size() != plan.waypoints_deg.size() ||
+                       std::any_of(plan.segment_energy_j.begin(), plan.segment_energy_j.end(), [](const auto& s) { return s.empty(); });
+  if (missing)
+    throw InputError({plan.source, 0, "fruits[0].segments"}, "", "the plan has no energy per move",
+                     "a plan of a robot with link inertials (pickopt plan --format json writes fruits[].segments then)");
+  const char* kinds[] = {"approach", "pick", "dwell", "drop_off"};
+  const char* titles[] = {"approach", "pick (V1 / k)", "dwell", "drop-off"};
+  Plot plot;
+  plot.data = comment("pickopt plot energy: one row per fruit in picking order: order id approach_j pick_j dwell_j drop_off_j");
+  double total = 0, kind_total[4] = {0, 0, 0, 0};
+  for (std::size_t f = 0; f < plan.waypoints_deg.size(); ++f) {
+    double e[4] = {0, 0, 0, 0};
+    for (const auto& [kind, j] : plan.segment_energy_j[f])
+      for (int k = 0; k < 4; ++k)
+        if (kind == kinds[k]) e[k] += j, kind_total[k] += std::abs(j);
+    total += e[0] + e[1] + e[2] + e[3];
+    std::string id = plan.fruit_ids[f];  // gnuplot reads a double-quoted column as one string
+    std::replace(id.begin(), id.end(), '"', '\'');
+    plot.data += fmt::format("{} \"{}\" {} {} {} {}\n", f + 1, id, num(e[0]), num(e[1]), num(e[2]), num(e[3]));
+  }
+  std::string c = kBaseStyle;
+  c += axis_commands(labels,
+                     fmt::format("{}{}: {:.0f} J, {} fruits", plan.solver.empty() ? "plan" : plan.solver,
+                                 plan.objective.empty() ? "" : " on " + plan.objective, total, plan.waypoints_deg.size()),
+                     "picking order (fruit id)", "electrical energy (J)");
+  c += "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border lc rgb '#303030'\nset boxwidth 0.75\n";
+  c += "set yrange [0:*]\nset key outside top center horizontal Left reverse samplen 1.2 spacing 1.0 width -1\n";
+  c += plan.waypoints_deg.size() > 12 ? "set xtics out nomirror rotate by -60 font ',7'\n" : "set xtics out nomirror\n";
+  std::vector<std::string> plots;
+  for (int k = 0; k < 4; ++k)  // a kind the plan does not have (no dwell, no drop-off) takes no key entry
+    if (kind_total[k] > 0 || (k == 3 && plots.empty()))
+      plots.push_back(fmt::format("{} using {}{} lc rgb '{}' title '{}'", plots.empty() ? "$data" : "''", k + 3, plots.empty() ? ":xtic(2)" : "",
+                                  colour(static_cast<std::size_t>(k)), titles[k]));
+  c += "plot " + join(plots, ", \\\n     ") + "\n";
+  plot.commands = c;
+  return plot;
 }
 
 Plot joints_plot(const PlanAngles& plan, const PlotLabels& labels) {

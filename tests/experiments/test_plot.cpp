@@ -616,4 +616,49 @@ TEST_F(PlotTest, JointsOfAPlanOneBlockPerJointInPickingOrder) {
   EXPECT_THROW(ex::read_plan_json(write("bad3.json", R"({"fruits": [{"id": "1", "waypoints_deg": {"pre_pick": [1, 2], "pick": [1]}}]})")), InputError);
 }
 
+
+TEST_F(PlotTest, EnergyPerMoveStacksEachFruitsSegmentsAndSumsToThePlansEnergy) {
+  const std::string fruits = write("f.csv", "id,x,y,z\na,0.45,0.10,0.35\nb,0.45,0.10,0.55\nc,0.40,-0.15,0.30\n");
+  const auto r = test::run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits, "--dwell", "1.5", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string plan = write("plan.json", r.out);
+  const json j = json::parse(r.out);
+  const ex::PlanAngles p = ex::read_plan_json(plan);
+  ASSERT_EQ(p.segment_energy_j.size(), 3u);
+  EXPECT_EQ(p.segment_energy_j[0].size(), 4u);  // approach, pick, dwell, drop-off
+  const ex::Plot plot = ex::energy_plot(p, {});
+  std::istringstream data(plot.data);
+  double sum = 0;
+  int rows = 0;
+  for (std::string line; std::getline(data, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    int order = 0;
+    std::string id;
+    double approach = 0, pick = 0, dwell = 0, drop = 0;
+    row >> order >> id >> approach >> pick >> dwell >> drop;
+    ASSERT_FALSE(row.fail()) << line;
+    EXPECT_EQ(order, ++rows);
+    EXPECT_EQ(id, "\"" + j["fruits"][static_cast<std::size_t>(rows - 1)]["id"].get<std::string>() + "\"");
+    EXPECT_GT(dwell, 0);
+    EXPECT_NEAR(approach + pick + dwell + drop, 3600 * j["fruits"][static_cast<std::size_t>(rows - 1)]["energy_wh"].get<double>(), 1e-9);
+    sum += approach + pick + dwell + drop;
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_NEAR(sum, 3600 * j["totals"]["energy_wh"].get<double>(), 1e-9);
+  EXPECT_THAT(plot.commands, HasSubstr("rowstacked"));
+  // a plan without segment energies, and a damaged one, are errors naming the key
+  const auto none = test::input_error([&] {
+    ex::energy_plot(ex::read_plan_json(write("old.json", R"({"fruits": [{"id": "1", "waypoints_deg": {"pre_pick": [1, 2], "pick": [1, 3]}}]})")), {});
+  });
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->where().key, "fruits[0].segments");
+  const auto bad = test::input_error([&] {
+    ex::read_plan_json(write("bad.json", R"({"fruits": [{"id": "1", "waypoints_deg": {"pick": [1, 3]}, "segments": [{"kind": "fly", "energy_j": 1}]}]})"));
+  });
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_EQ(bad->where().key, "fruits[0].segments[0].kind");
+  EXPECT_THAT(bad->allowed(), HasSubstr("approach, pick, dwell, drop_off"));
+}
+
 }  // namespace pickopt

@@ -55,6 +55,14 @@ struct PlanRequest {
   InputError::Where k_where{"command line", 0, "--k"};
 };
 
+/// One segment of a visit as the dynamics model prices it (kinds: approach, pick, dwell, drop_off).
+struct SegmentTotals {
+  std::string kind;
+  double time_s = 0;
+  double energy_j = 0;
+  double gear_damage = 0;  ///< summed over the joints (0 when unknown)
+};
+
 /// Totals of a plan, whatever it was optimised for.
 struct PlanTotals {
   double distance_m = 0;                 ///< tool-point straight-line travel through every waypoint from the start
@@ -69,6 +77,7 @@ struct PlanTotals {
   std::vector<double> fruit_energy_wh;   ///< per visit: approach + pick + dwell + drop-off
   std::vector<double> gear_damage;       ///< per joint: life used (energy/wear.hpp GearDamageModel); empty when unknown
   std::vector<double> fruit_gear_damage; ///< per visit, summed over the joints
+  std::vector<std::vector<SegmentTotals>> fruit_segments;  ///< per visit its segments (when has_energy)
   std::string gear_note;                 ///< why there is no gear damage, when there is none
 };
 

@@ -158,6 +158,8 @@ struct PlanAngles {
   std::string source, solver, objective;
   std::vector<std::string> fruit_ids;
   std::vector<std::vector<std::vector<double>>> waypoints_deg;  ///< per fruit: pre-pick, pick[, drop-off] angles
+  /// per fruit: its segments' kind (approach, pick, dwell, drop_off) and energy (J); empty when the plan has none
+  std::vector<std::vector<std::pair<std::string, double>>> segment_energy_j;
 };
 /// Read a plan JSON; InputError naming the file and key for anything else (nesting bounded, as every JSON reader).
 PlanAngles read_plan_json(const std::string& path);
@@ -165,6 +167,10 @@ PlanAngles read_plan_json(const std::string& path);
 /// drop-off per fruit), one line per joint, the fruits marked on the x axis, one paper column wide. Data: one block per joint,
 /// columns waypoint index, angle_deg.
 Plot joints_plot(const PlanAngles& plan, const PlotLabels& labels);
+/// Energy per move: per fruit in picking order, its approach, pick, dwell and drop-off energies (J, the dynamics model)
+/// as stacked bars. Data: one row per fruit: order id approach pick dwell drop_off. InputError naming the plan and
+/// fruits[0].segments when the plan has no segment energies (a robot without inertials).
+Plot energy_plot(const PlanAngles& plan, const PlotLabels& labels);
 
 struct ResidualsRequest {
   bool leave_one_out = true;  ///< also the leave-one-out errors (each pair predicted by a fit without it)
