@@ -6,6 +6,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <map>
 
@@ -81,12 +82,12 @@ std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std:
   const auto lines = split_lines(text);
   std::size_t first = 0;
   while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
-  const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad]";
+  const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,plan]";
   if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
   const auto header = split_trimmed(lines[first], ',');
   std::map<std::string, std::size_t> col;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad"};
+    static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad", "plan"};
     if (std::find(known.begin(), known.end(), header[c]) == known.end())
       throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "unknown column" + did_you_mean(header[c], known), joined(known));
     if (!col.emplace(header[c], c).second) throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "column given twice", allowed);
@@ -109,9 +110,21 @@ std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std:
     r.time_s = real("time_s", 0);
     if (!(r.measured_wh > 0)) throw InputError({source, lineno, "measured_wh"}, cells[col["measured_wh"]], "a run uses some energy", "> 0 Wh");
     if (!(r.time_s > 0)) throw InputError({source, lineno, "time_s"}, cells[col["time_s"]], "a run takes some time", "> 0 s");
-    if (col.count("mech_positive_j")) r.mech_positive_j = real("mech_positive_j", 0);
-    if (col.count("copper_a2s")) r.copper_a2s = real("copper_a2s", 0);
-    if (col.count("rotation_rad")) r.rotation_rad = real("rotation_rad", 0);
+    auto optional = [&](const char* name, double& field) {  // an empty cell: the quantity is unknown (or the plan's)
+      if (col.count(name) && !cells[col[name]].empty()) field = real(name, 0);
+    };
+    optional("mech_positive_j", r.mech_positive_j);
+    optional("copper_a2s", r.copper_a2s);
+    optional("rotation_rad", r.rotation_rad);
+    if (col.count("plan") && !cells[col["plan"]].empty()) {
+      for (const char* q : {"mech_positive_j", "copper_a2s", "rotation_rad"})
+        if (col.count(q) && !cells[col[q]].empty())
+          throw InputError({source, lineno, q}, cells[col[q]], "the row names a plan, whose quantities are computed: give one or the other",
+                           "an empty cell, or no plan");
+      r.plan = cells[col["plan"]];
+      const std::filesystem::path p(r.plan);
+      if (p.is_relative()) r.plan = (std::filesystem::path(source).parent_path() / p).string();
+    }
     runs.push_back(r);
   }
   if (runs.empty()) throw InputError({source, 0, ""}, "", "no runs", "at least one row below the header");

@@ -54,8 +54,10 @@ DynamicsEnergyModel::DynamicsEnergyModel(const RobotModel& robot, const EnergyOp
   const auto n = static_cast<Eigen::Index>(robot.dof());
   resistance_ohm_ = JointVector::Zero(n);
   output_torque_constant_nm_a_ = JointVector::Zero(n);
+  inverse_kg_ = JointVector::Zero(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const JointSpec& js = robot.joints[static_cast<std::size_t>(i)];
+    if (js.motor.torque_constant_nm_a > 0) inverse_kg_[i] = 1 / (js.motor.torque_constant_nm_a * js.gear_ratio);
     if (!options.copper_loss || js.motor.winding_resistance_ohm == 0) continue;
     if (!(js.motor.torque_constant_nm_a > 0))
       throw InputError({robot.source.empty() ? robot.name : robot.source, 0,
@@ -102,8 +104,9 @@ MoveEnergy DynamicsEnergyModel::move(const JointVector& from, const JointVector&
       e.positive_mechanical_work_j += w * positive;
       e.copper_loss_j += w * copper;
       for (Eigen::Index i = 0; i < n; ++i) {
-        const double t = std::abs(tau[i]);
+        const double t = std::abs(tau[i]), current = tau[i] * inverse_kg_[i];
         e.cubic_load[i] += w * std::abs(st.qd[i]) * t * t * t;
+        e.current_sq_a2s += w * current * current;
       }
     }
   }
@@ -115,17 +118,20 @@ MoveEnergy DynamicsEnergyModel::move(const JointVector& from, const JointVector&
 MoveEnergy DynamicsEnergyModel::hold(const JointVector& q, double dwell_s) const {
   check_dwell(dwell_s);
   const JointVector tau = dynamics_.gravity_torques(q);
-  double copper = 0;  // static: R (tau / (K g))^2 + P0, no mechanical power
-  for (Eigen::Index i = 0; i < tau.size(); ++i)
+  double copper = 0, current_sq = 0;  // static: R (tau / (K g))^2 + P0, no mechanical power
+  for (Eigen::Index i = 0; i < tau.size(); ++i) {
     if (resistance_ohm_[i] > 0) {
       const double current = tau[i] / output_torque_constant_nm_a_[i];
       copper += resistance_ohm_[i] * current * current;
     }
+    current_sq += tau[i] * inverse_kg_[i] * tau[i] * inverse_kg_[i];
+  }
   MoveEnergy e;
   e.model = name();
   e.duration_s = dwell_s;
   e.cubic_load = JointVector::Zero(tau.size());  // standing still turns no gear
   e.copper_loss_j = copper * dwell_s;
+  e.current_sq_a2s = current_sq * dwell_s;
   e.idle_j = idle_power_w_ * dwell_s;
   e.energy_j = e.copper_loss_j + e.idle_j;
   e.energy_wh = e.energy_j / kJoulesPerWh;

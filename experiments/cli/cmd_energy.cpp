@@ -5,6 +5,7 @@
 #include "pickopt/core/text_io.hpp"
 #include "pickopt/energy/energy_fit.hpp"
 #include "pickopt/experiments/cli.hpp"
+#include "pickopt/experiments/plan.hpp"
 
 namespace pickopt::cli {
 
@@ -17,7 +18,8 @@ void add_energy_command(CLI::App& app, Output& out) {
   static double huber_wh = 0;
   static Format format = Format::Table;
   fit->add_option("--runs", runs_path,
-                  "CSV: id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad] (one measured run per row)")
+                  "CSV: id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,plan] (one measured run per row; plan: "
+                  "the run's pickopt plan JSON, whose quantities are used)")
       ->required();
   add_parsed_option(fit, "--terms", [](const std::string& t) { terms_text = t; },
                     "comma-separated terms: p0 (W x time), mech (x positive mechanical work), copper (ohm x integral (tau/K)^2), "
@@ -31,7 +33,8 @@ void add_energy_command(CLI::App& app, Output& out) {
     for (const auto& t : split_trimmed(terms_text, ','))
       if (!t.empty()) o.terms.push_back(t);
     o.huber_wh = huber_wh;
-    const auto runs = energy::read_measured_runs(runs_path);
+    auto runs = energy::read_measured_runs(runs_path);
+    experiments::fill_runs_from_plans(runs, runs_path);
     const energy::EnergyFit f = energy::fit_energy(runs, o, option_where("--terms"));
     if (format == Format::Json) {
       nlohmann::json coefficients = nlohmann::json::array(), residuals = nlohmann::json::array();

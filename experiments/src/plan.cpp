@@ -69,6 +69,8 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
   std::vector<SegmentTotals> segments;
   auto add_energy = [&](const char* kind, const energy::MoveEnergy& e) {
     fruit_j += e.energy_j;
+    t.mech_positive_j += e.positive_mechanical_work_j;
+    t.current_sq_a2s += e.current_sq_a2s;
     SegmentTotals st{kind, e.duration_s, e.energy_j, 0};
     if (gear) {
       const JointVector d = gear->damage(e.cubic_load);
@@ -82,6 +84,7 @@ PlanTotals totals_of(const PickScene& scene, const PickCycles& cycles, const sol
     t.distance_m += seg.distance(at, to);
     t.weighted_joint_cost_rad += weighted_joint_distance(at, to, seg.weights);
     t.motion_time_s += seg.time(at, to, kind);
+    t.rotation_rad += (to - at).cwiseAbs().sum();
     if (model) {
       const char* name = kind == solvers::Segment::Pick ? "pick" : kind == solvers::Segment::Approach ? "approach" : "drop_off";
       add_energy(name, model->move(at, to, kind == solvers::Segment::Pick ? seg.pick : seg.approach));
@@ -306,6 +309,11 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
   } else {
     j["totals"]["energy_model"] = o.totals.energy_note;
   }
+  if (o.totals.has_energy)  // what pickopt energy fit --runs reads from a plan column
+    j["totals"]["fit_quantities"] = {{"mech_positive_j", o.totals.mech_positive_j},
+                                     {"copper_a2s", o.totals.current_sq_a2s},
+                                     {"rotation_rad", o.totals.rotation_rad},
+                                     {"task_time_s", o.totals.task_time_s}};
   if (!o.totals.gear_damage.empty()) {
     double sum = 0;
     for (const double d : o.totals.gear_damage) sum += d;
@@ -378,6 +386,34 @@ PlanWear read_plan_wear(const std::string& path) {
     w.task.joints.push_back(jw);
   }
   return w;
+}
+
+void fill_runs_from_plans(std::vector<energy::MeasuredRun>& runs, const std::string& runs_source) {
+  for (auto& r : runs) {
+    if (r.plan.empty()) continue;
+    try {
+      const std::string text = read_text_file(r.plan, "picking plan", "the output of pickopt plan --format json");
+      check_nesting_depth(text, r.plan);
+      const json j = json::parse(text, nullptr, false);
+      const std::string allowed = "the output of pickopt plan --format json for a robot with inertials (totals.fit_quantities)";
+      if (j.is_discarded() || !j.is_object() || !j.contains("totals") || !j["totals"].is_object())
+        throw InputError({r.plan, 0, "totals"}, "", "not a plan JSON", allowed);
+      if (!j["totals"].contains("fit_quantities") || !j["totals"]["fit_quantities"].is_object())
+        throw InputError({r.plan, 0, "totals.fit_quantities"}, "", "missing (a plan of a robot without inertials, or of an older pickopt)", allowed);
+      const json& q = j["totals"]["fit_quantities"];
+      auto value = [&](const char* key) {
+        if (!q.contains(key) || !q[key].is_number() || !std::isfinite(q[key].get<double>()) || q[key].get<double>() < 0)
+          throw InputError({r.plan, 0, std::string("totals.fit_quantities.") + key}, q.contains(key) ? printable(q[key].dump(), 40) : "",
+                           "missing or not a finite number >= 0", allowed);
+        return q[key].get<double>();
+      };
+      r.mech_positive_j = value("mech_positive_j");
+      r.copper_a2s = value("copper_a2s");
+      r.rotation_rad = value("rotation_rad");
+    } catch (const InputError& e) {
+      throw InputError({runs_source, r.line, "plan"}, r.plan, std::string("run ") + r.id + ": " + e.what(), "a plan JSON written by pickopt plan --format json");
+    }
+  }
 }
 
 }  // namespace pickopt::experiments

@@ -1,12 +1,15 @@
 // Issue 11, `pickopt wear` and the plan JSON's wear block: the block equals Ma's loss ratios recomputed from the
 // plan's own waypoints, the ledger accumulates plans task by task, and bad ledgers, plans and robots are exit 2
-// with the file and key named, the ledger left as it was.
+// with the file and key named, the ledger left as it was; `pickopt energy fit` with a plan per measured run.
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+
+#include <fmt/format.h>
 
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/energy/wear.hpp"
@@ -106,6 +109,48 @@ TEST_F(CliWear, BadLedgersAndPlansAreExit2NamingTheFileAndKey) {
   const auto threshold = run_pickopt({"wear", "--ledger", ledger, "--threshold", "1.5"});
   EXPECT_EQ(threshold.exit_code, 2);
   EXPECT_THAT(threshold.err, HasSubstr("'--threshold'"));
+}
+
+TEST_F(CliWear, EnergyFitTakesEachRunsQuantitiesFromItsPlanAndRecoversKnownCoefficients) {
+  // six runs: different fruits and dwells; the "measured" energy is made from each plan's own quantities
+  const double p0 = 40, mech = 1.3, copper = 0.5, rotation = 2.0;  // W, J/J, ohm, J/rad
+  const char* sets[] = {"1,0.45,0.10,0.35\n2,0.40,-0.15,0.30\n", "1,0.50,0.05,0.45\n", "1,0.45,0.10,0.55\n2,0.35,0.20,0.40\n3,0.50,-0.05,0.30\n",
+                        "1,0.40,-0.20,0.50\n", "1,0.55,0.00,0.35\n2,0.45,0.15,0.45\n", "1,0.30,0.25,0.30\n2,0.50,-0.10,0.55\n"};
+  std::string csv = "id,measured_wh,time_s,plan\n";
+  for (int k = 0; k < 6; ++k) {
+    const std::string fruits = write(fmt::format("f{}.csv", k), fmt::format("id,x,y,z\n{}", sets[k]));
+    const auto r = run_pickopt({"plan", "--robot", "aubo_i5", "--fruits", fruits, "--dwell", std::to_string(0.5 * k), "--format", "json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string name = fmt::format("plan{}.json", k);
+    write(name, r.out);
+    const json q = json::parse(r.out)["totals"]["fit_quantities"];
+    const double t = q["task_time_s"].get<double>();
+    const double joules = p0 * t + mech * q["mech_positive_j"].get<double>() + copper * q["copper_a2s"].get<double>() +
+                          rotation * q["rotation_rad"].get<double>();
+    csv += fmt::format("run{},{:.17g},{:.17g},{}\n", k, joules / 3600, t, name);  // plan paths relative to the runs file
+  }
+  const std::string runs = write("runs.csv", csv);
+  const auto r = run_pickopt({"energy", "fit", "--runs", runs, "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json f = json::parse(r.out);
+  const std::map<std::string, double> expected{{"p0", p0}, {"mech", mech}, {"copper", copper}, {"rotation", rotation}};
+  ASSERT_EQ(f["coefficients"].size(), 4u);
+  for (const auto& c : f["coefficients"]) EXPECT_NEAR(c["value"].get<double>(), expected.at(c["term"].get<std::string>()), 1e-5) << c.dump();
+  // a missing plan, a plan without the quantities and a row with both are exit 2 at the runs file's line
+  write("bad1.csv", "id,measured_wh,time_s,plan\na,1,10,nowhere.json\n");
+  const auto missing = run_pickopt({"energy", "fit", "--runs", path("bad1.csv")});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("bad1.csv:2"));
+  EXPECT_THAT(missing.err, HasSubstr("nowhere.json"));
+  write("old.json", R"({"totals": {"task_time_s": 3}})");
+  write("bad2.csv", "id,measured_wh,time_s,plan\na,1,10,old.json\n");
+  const auto old = run_pickopt({"energy", "fit", "--runs", path("bad2.csv")});
+  EXPECT_EQ(old.exit_code, 2);
+  EXPECT_THAT(old.err, HasSubstr("totals.fit_quantities"));
+  write("bad3.csv", "id,measured_wh,time_s,rotation_rad,plan\na,1,10,3,plan0.json\n");
+  const auto both = run_pickopt({"energy", "fit", "--runs", path("bad3.csv")});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_THAT(both.err, HasSubstr("rotation_rad"));
 }
 
 }  // namespace

@@ -30,6 +30,8 @@ struct MeasuredRun {
   double mech_positive_j = std::numeric_limits<double>::quiet_NaN();
   double copper_a2s = std::numeric_limits<double>::quiet_NaN();
   double rotation_rad = std::numeric_limits<double>::quiet_NaN();
+  std::string plan;                  ///< column `plan`: the run's plan file (resolved against the runs file's folder), whose
+                                     ///< quantities the caller fills in (experiments::fill_runs_from_plans); "" = none
 };
 
 /// The term names, in order: p0, mech, copper, rotation, offset.
@@ -57,7 +59,8 @@ struct EnergyFit {
 };
 
 /// Read a runs file (CSV with a header): id, measured_wh, time_s, and optionally mech_positive_j, copper_a2s,
-/// rotation_rad. InputError at file:line: column for a bad cell.
+/// rotation_rad, plan (a plan JSON per run instead of the three quantities; relative paths against the runs file's
+/// folder). InputError at file:line: column for a bad cell, and for a row giving both a plan and a quantity.
 std::vector<MeasuredRun> read_measured_runs(const std::string& path);
 std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std::string& source);
 

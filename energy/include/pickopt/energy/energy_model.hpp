@@ -43,6 +43,8 @@ struct MoveEnergy {
   double mechanical_work_j = 0;           ///< integral of sum tau_i qd_i (net, signed)
   double positive_mechanical_work_j = 0;  ///< integral of sum max(tau_i qd_i, 0)
   double copper_loss_j = 0;               ///< integral of sum R_i (tau_i / (K_i gear_ratio_i))^2
+  double current_sq_a2s = 0;              ///< integral of sum (tau_i / (K_i gear_ratio_i))^2 over the joints with K_i > 0
+                                          ///< (whatever R): the copper term's quantity of `pickopt energy fit`
   double idle_j = 0;                      ///< P0 duration_s
   double weighted_rotation_deg = 0;       ///< ma-proxy: sum w_i |dtheta_i| (Ma et al. 2023, Tables 4-6); 0 for dynamics
   /// dynamics: per joint integral |qd_i| |tau_i|^3 dt (rad Nm^3), the load term of the gear rating rule
@@ -76,6 +78,7 @@ class DynamicsEnergyModel final : public EnergyModel {
   EnergyOptions options_;
   Dynamics dynamics_;
   JointVector resistance_ohm_, output_torque_constant_nm_a_;  // R_i and K_i gear_ratio_i (0 = no copper loss)
+  JointVector inverse_kg_;                                    // 1 / (K_i gear_ratio_i), 0 where K_i is unknown
   double idle_power_w_ = 0;
   std::array<double, 8> nodes_{}, weights_{};                 // Gauss-Legendre on [-1, 1]
 };

@@ -17,6 +17,7 @@
 
 #include "pickopt/core/options.hpp"
 #include "pickopt/core/picking.hpp"
+#include "pickopt/energy/energy_fit.hpp"
 #include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/joint_weights.hpp"
 #include "pickopt/energy/motion_time.hpp"
@@ -78,6 +79,10 @@ struct PlanTotals {
   std::vector<double> gear_damage;       ///< per joint: life used (energy/wear.hpp GearDamageModel); empty when unknown
   std::vector<double> fruit_gear_damage; ///< per visit, summed over the joints
   std::vector<std::vector<SegmentTotals>> fruit_segments;  ///< per visit its segments (when has_energy)
+  // the quantities of `pickopt energy fit` (energy/energy_fit.hpp), when has_energy (rotation always)
+  double mech_positive_j = 0;            ///< integral of sum max(tau_i qd_i, 0) over every move
+  double current_sq_a2s = 0;             ///< integral of sum (tau_i / (K_i g_i))^2 over every move and dwell
+  double rotation_rad = 0;               ///< sum over the joints of |delta theta| through every waypoint
   std::string gear_note;                 ///< why there is no gear damage, when there is none
 };
 
@@ -114,5 +119,10 @@ struct PlanWear {
 };
 /// InputError naming the file and key when the file is not a plan JSON with a wear block.
 PlanWear read_plan_wear(const std::string& path);
+
+/// `pickopt energy fit --runs` with a plan column: each such run's mech_positive_j, copper_a2s and rotation_rad from
+/// its plan's totals.fit_quantities (written by pickopt plan for a robot with inertials). InputError at the runs
+/// file's line and column plan naming the plan and what is wrong with it.
+void fill_runs_from_plans(std::vector<energy::MeasuredRun>& runs, const std::string& runs_source);
 
 }  // namespace pickopt::experiments
