@@ -10,6 +10,7 @@
 #include "pickopt/core/robot_io.hpp"
 #include "pickopt/energy/energy_model.hpp"
 #include "pickopt/energy/joint_weights.hpp"
+#include "pickopt/experiments/plan.hpp"
 #include "pickopt/solvers/joint_plan.hpp"
 
 namespace {
@@ -128,6 +129,21 @@ void BM_EnergyTable(benchmark::State& state) {
   state.counters["fruits"] = static_cast<double>(cycles.cycles.size());
 }
 
+/// A whole `plan --objective energy` (IK, the energy tables on one thread, the method, the totals) with sa or ls
+/// (range(1): 0 sa, 1 ls) on range(0) fruits, seed 1, 20000 evaluations. Counter energy_wh: the plan's energy.
+void BM_EnergyPlan(benchmark::State& state) {
+  const PickScene scene = ma_scene(static_cast<std::size_t>(state.range(0)));
+  experiments::PlanRequest q;
+  q.method = state.range(1) == 0 ? "sa" : "ls";
+  q.objective = "energy";
+  q.threads = 1;
+  q.budget.max_evaluations = 20000;
+  state.SetLabel(q.method);
+  double wh = 0;
+  for (auto _ : state) wh = experiments::plan_picking(scene, q).totals.energy_wh;
+  state.counters["energy_wh"] = wh;
+}
+
 /// IK for every waypoint of every fruit (the scene's cycles).
 void BM_BuildCycles(benchmark::State& state) {
   const PickScene scene = ma_scene(static_cast<std::size_t>(state.range(0)));
@@ -144,6 +160,7 @@ BENCHMARK(BM_ExactPlan)->Arg(5)->Arg(10)->Arg(16)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_JointSpaceSa)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CycleTable)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EnergyTable)->Args({200, 1, 0})->Args({200, 2, 0})->Args({200, 1, 1})->Args({200, 2, 1})->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EnergyPlan)->Args({20, 0})->Args({20, 1})->Args({50, 0})->Args({50, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BuildCycles)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
