@@ -11,6 +11,7 @@
 #include <map>
 
 #include "pickopt/core/options.hpp"
+#include "pickopt/core/robot.hpp"
 #include "pickopt/core/text_io.hpp"
 
 namespace pickopt::energy {
@@ -82,12 +83,12 @@ std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std:
   const auto lines = split_lines(text);
   std::size_t first = 0;
   while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
-  const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,plan]";
+  const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,currents][,plan]";
   if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
   const auto header = split_trimmed(lines[first], ',');
   std::map<std::string, std::size_t> col;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad", "plan"};
+    static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad", "currents", "plan"};
     if (std::find(known.begin(), known.end(), header[c]) == known.end())
       throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "unknown column" + did_you_mean(header[c], known), joined(known));
     if (!col.emplace(header[c], c).second) throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "column given twice", allowed);
@@ -116,19 +117,72 @@ std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std:
     optional("mech_positive_j", r.mech_positive_j);
     optional("copper_a2s", r.copper_a2s);
     optional("rotation_rad", r.rotation_rad);
+    auto beside = [&](const std::string& file) {  // a file named in the runs file: relative to its folder
+      const std::filesystem::path p(file);
+      return p.is_relative() ? (std::filesystem::path(source).parent_path() / p).string() : file;
+    };
+    if (col.count("currents") && !cells[col["currents"]].empty()) {  // measured currents: the copper term's quantity
+      if (!std::isnan(r.copper_a2s))
+        throw InputError({source, lineno, "copper_a2s"}, cells[col["copper_a2s"]], "the row names a current log, which gives copper_a2s: give one or the other",
+                         "an empty cell, or no current log");
+      r.currents = beside(cells[col["currents"]]);
+      try {
+        r.copper_a2s = current_log_a2s(read_text_file(r.currents, "current log", "a CSV t_s,<one current column per joint> in A"), r.currents);
+      } catch (const InputError& e) {
+        throw InputError({source, lineno, "currents"}, r.currents, std::string("run ") + r.id + ": " + e.what(), "a current log CSV t_s,i1,...,in (A)");
+      }
+    }
     if (col.count("plan") && !cells[col["plan"]].empty()) {
-      for (const char* q : {"mech_positive_j", "copper_a2s", "rotation_rad"})
+      for (const char* q : {"mech_positive_j", "copper_a2s", "rotation_rad"})  // a current log may give the copper term
         if (col.count(q) && !cells[col[q]].empty())
           throw InputError({source, lineno, q}, cells[col[q]], "the row names a plan, whose quantities are computed: give one or the other",
                            "an empty cell, or no plan");
-      r.plan = cells[col["plan"]];
-      const std::filesystem::path p(r.plan);
-      if (p.is_relative()) r.plan = (std::filesystem::path(source).parent_path() / p).string();
+      r.plan = beside(cells[col["plan"]]);
     }
     runs.push_back(r);
   }
   if (runs.empty()) throw InputError({source, 0, ""}, "", "no runs", "at least one row below the header");
   return runs;
+}
+
+double current_log_a2s(const std::string& text, const std::string& source) {
+  const auto lines = split_lines(text);
+  const std::string allowed = "a CSV with the header t_s,<one current column per joint> (A), time strictly increasing";
+  std::size_t first = 0;
+  while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
+  if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
+  const auto header = split_trimmed(lines[first], ',');
+  if (header.empty() || header[0] != "t_s" || header.size() < 2 || header.size() > 1 + static_cast<std::size_t>(kMaxJoints))
+    throw InputError({source, static_cast<int>(first + 1), header.empty() ? "" : header[0]}, trim(lines[first]),
+                     "not a current log header", "t_s then 1 to 12 current columns");
+  double integral = 0, t_prev = 0, sq_prev = 0;
+  int rows = 0, prev_line = 0;
+  for (std::size_t i = first + 1; i < lines.size(); ++i) {
+    const std::string l = trim(lines[i]);
+    if (l.empty() || l[0] == '#') continue;
+    const int lineno = static_cast<int>(i + 1);
+    const auto cells = split_trimmed(lines[i], ',');
+    if (cells.size() != header.size())
+      throw InputError({source, lineno, ""}, l, fmt::format("{} cells, the header has {}", cells.size(), header.size()), allowed);
+    const double t = parse_real(cells[0], {source, lineno, "t_s"}, -kMaxQuantity, kMaxQuantity);
+    double sq = 0;
+    for (std::size_t c = 1; c < cells.size(); ++c) {
+      const double a = parse_real(cells[c], {source, lineno, header[c]}, -1e6, 1e6);
+      sq += a * a;
+    }
+    if (rows > 0) {
+      if (!(t > t_prev))
+        throw InputError({source, lineno, "t_s"}, cells[0], fmt::format("time does not increase (line {} has {})", prev_line, format_number(t_prev)),
+                         "t_s strictly increasing");
+      integral += 0.5 * (sq + sq_prev) * (t - t_prev);  // trapezoid rule
+    }
+    t_prev = t;
+    sq_prev = sq;
+    prev_line = lineno;
+    ++rows;
+  }
+  if (rows < 2) throw InputError({source, 0, ""}, fmt::format("{} row(s)", rows), "a current log needs at least 2 samples", allowed);
+  return integral;
 }
 
 std::vector<MeasuredRun> read_measured_runs(const std::string& path) {

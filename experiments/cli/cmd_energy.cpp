@@ -18,8 +18,9 @@ void add_energy_command(CLI::App& app, Output& out) {
   static double huber_wh = 0;
   static Format format = Format::Table;
   fit->add_option("--runs", runs_path,
-                  "CSV: id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,plan] (one measured run per row; plan: "
-                  "the run's pickopt plan JSON, whose quantities are used)")
+                  "CSV: id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,currents][,plan] (one measured run per row; "
+                  "currents: the run's per-joint current log t_s,i1..in in A, giving copper_a2s; plan: the run's pickopt plan JSON, "
+                  "whose quantities are used)")
       ->required();
   add_parsed_option(fit, "--terms", [](const std::string& t) { terms_text = t; },
                     "comma-separated terms: p0 (W x time), mech (x positive mechanical work), copper (ohm x integral (tau/K)^2), "

@@ -269,7 +269,7 @@ json plan_json(const PickScene& scene, const PlanOutcome& o) {
     if (o.totals.has_energy) {  // each move (and the dwell) as the dynamics model prices it: pickopt plot energy
       json segs = json::array();
       for (const auto& st : o.totals.fruit_segments.at(fruits.size())) {
-        json x{{"kind", st.kind}, {"time_s", st.time_s}, {"energy_j", st.energy_j}};
+        json x{{"kind", st.kind}, {"time_s", st.time_s}, {"energy_j", st.energy_j}, {"energy_wh", st.energy_j / 3600.0}};
         if (!o.totals.gear_damage.empty()) x["gear_damage"] = st.gear_damage;
         segs.push_back(x);
       }
@@ -408,7 +408,8 @@ void fill_runs_from_plans(std::vector<energy::MeasuredRun>& runs, const std::str
         return q[key].get<double>();
       };
       r.mech_positive_j = value("mech_positive_j");
-      r.copper_a2s = value("copper_a2s");
+      const double copper = value("copper_a2s");
+      if (std::isnan(r.copper_a2s)) r.copper_a2s = copper;  // a measured current log, when given, wins over the model's
       r.rotation_rad = value("rotation_rad");
     } catch (const InputError& e) {
       throw InputError({runs_source, r.line, "plan"}, r.plan, std::string("run ") + r.id + ": " + e.what(), "a plan JSON written by pickopt plan --format json");

@@ -123,5 +123,40 @@ TEST(EnergyFit, BadRunsFilesNameTheLineAndColumn) {
   }
 }
 
+TEST(EnergyFit, ACurrentLogIsIntegratedByTheTrapezoidRuleAndBadLogsNameTheLine) {
+  // sum i^2: 1, 5, 0 at t = 0, 1, 2: (1 + 5) / 2 + (5 + 0) / 2 = 5.5 A^2 s
+  EXPECT_NEAR(current_log_a2s("# amps\nt_s,i1,i2\n0,1,0\n1,1,2\n2,0,0\n", "log.csv"), 5.5, 1e-12);
+  EXPECT_NEAR(current_log_a2s("t_s,i1\n0.5,-2\n1.0,-2\n", "log.csv"), 2.0, 1e-12);  // the sign of a current does not matter
+  const auto back = input_error([] { current_log_a2s("t_s,i1\n0,1\n1,1\n0.5,1\n", "log.csv"); });
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->where().line, 4);
+  EXPECT_EQ(back->where().key, "t_s");
+  EXPECT_TRUE(input_error([] { current_log_a2s("t_s,i1\n0,1\n", "log.csv"); }).has_value());      // one sample
+  EXPECT_TRUE(input_error([] { current_log_a2s("time,i1\n0,1\n1,2\n", "log.csv"); }).has_value());  // not t_s
+  const auto cell = input_error([] { current_log_a2s("t_s,i1,i2\n0,1,x\n1,1,2\n", "log.csv"); });
+  ASSERT_TRUE(cell.has_value());
+  EXPECT_EQ(cell->where().key, "i2");
+}
+
+class EnergyFitFiles : public test::TempDirTest {
+ protected:
+  EnergyFitFiles() : TempDirTest("pickopt_energy_fit") {}
+};
+
+TEST_F(EnergyFitFiles, ARunsCurrentLogGivesItsCopperQuantityAndCannotBeGivenWithIt) {
+  write("run1.csv", "t_s,i1\n0,2\n3,2\n");  // 4 A^2 for 3 s: 12 A^2 s
+  const auto runs = read_measured_runs(write("runs.csv", "id,measured_wh,time_s,currents\na,0.5,3,run1.csv\nb,0.4,2,\n"));
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_NEAR(runs[0].copper_a2s, 12, 1e-12);
+  EXPECT_TRUE(std::isnan(runs[1].copper_a2s));  // no log: unknown
+  const auto both = input_error([&] { read_measured_runs(write("both.csv", "id,measured_wh,time_s,copper_a2s,currents\na,0.5,3,7,run1.csv\n")); });
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(both->where().key, "copper_a2s");
+  const auto missing = input_error([&] { read_measured_runs(write("missing.csv", "id,measured_wh,time_s,currents\na,0.5,3,none.csv\n")); });
+  ASSERT_TRUE(missing.has_value());
+  EXPECT_EQ(missing->where().key, "currents");
+  EXPECT_EQ(missing->where().line, 2);
+}
+
 }  // namespace
 }  // namespace pickopt::energy

@@ -30,6 +30,7 @@ struct MeasuredRun {
   double mech_positive_j = std::numeric_limits<double>::quiet_NaN();
   double copper_a2s = std::numeric_limits<double>::quiet_NaN();
   double rotation_rad = std::numeric_limits<double>::quiet_NaN();
+  std::string currents;              ///< column `currents`: a per-joint current log whose integral of sum i^2 is copper_a2s
   std::string plan;                  ///< column `plan`: the run's plan file (resolved against the runs file's folder), whose
                                      ///< quantities the caller fills in (experiments::fill_runs_from_plans); "" = none
 };
@@ -60,9 +61,15 @@ struct EnergyFit {
 
 /// Read a runs file (CSV with a header): id, measured_wh, time_s, and optionally mech_positive_j, copper_a2s,
 /// rotation_rad, plan (a plan JSON per run instead of the three quantities; relative paths against the runs file's
-/// folder). InputError at file:line: column for a bad cell, and for a row giving both a plan and a quantity.
+/// folder), currents (a per-joint current log per run: its measured integral of sum i^2 dt is the run's copper_a2s).
+/// InputError at file:line: column for a bad cell, for a row giving both a plan and a quantity, or both a current
+/// log and copper_a2s.
 std::vector<MeasuredRun> read_measured_runs(const std::string& path);
 std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std::string& source);
+
+/// A per-joint current log (CSV with a header t_s,<one column per joint>, amps motor side, at least 2 rows, t strictly
+/// increasing): the trapezoid-rule integral of sum_i i_i^2 dt (A^2 s). InputError at file:line: column otherwise.
+double current_log_a2s(const std::string& text, const std::string& source);
 
 /// Fit. InputError (at `where`, naming the runs' source) for an unknown term, a term whose quantity some run lacks,
 /// fewer runs than terms, or terms the runs cannot tell apart (the message names the terms they do determine).
