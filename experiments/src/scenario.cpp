@@ -66,7 +66,9 @@ std::string value_text(const json& v) {
 
 std::string ScenarioParam::allowed() const {
   switch (type) {
-    case Type::Integer: return range_text(static_cast<long long>(lo), static_cast<long long>(hi));
+    case Type::Integer:  // seeds reach 1.8e19: beyond long long, printed unsigned (a cast would overflow)
+      if (hi > 9.2e18 && lo >= 0) return fmt::format("[{}, {}]", static_cast<unsigned long long>(lo), static_cast<unsigned long long>(hi));
+      return range_text(static_cast<long long>(lo), static_cast<long long>(hi));
     case Type::Real:
       if (lo_open && std::isinf(hi)) return fmt::format("> {}", format_number(lo));
       if (lo_open) return fmt::format("({}, {}]", format_number(lo), format_number(hi));  // not "(" + s: GCC 12 -Wrestrict false positive

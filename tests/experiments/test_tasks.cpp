@@ -48,6 +48,20 @@ TEST(Tasks, RegistryListsTheShippedTasksAndRefusesUnknownNames) {
 }
 
 // Every task: every registered method runs on the task's default-like scenario (the property the registry owes).
+TEST(Tasks, EveryScenarioParametersAllowedRangeReadsAsNumbersInOrder) {
+  // seeds reach 1.8e19, beyond long long: the range must not wrap to a negative upper bound
+  for (const auto& info : tasks().list())
+    for (const ScenarioParam& p : tasks().create(info.name)->scenario().params()) {
+      const std::string a = p.allowed();
+      EXPECT_FALSE(a.empty()) << info.name << " " << p.key;
+      EXPECT_EQ(a.find(", -"), std::string::npos) << info.name << " " << p.key << ": " << a;
+    }
+  const auto plan = tasks().create("plan");
+  const ScenarioParam* seed = plan->scenario().find("generate.seed");
+  ASSERT_NE(seed, nullptr);
+  EXPECT_EQ(seed->allowed(), "[0, 18000000000000000000]");
+}
+
 TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
   const std::map<std::string, std::string> scenario{
       {"sequence", "problem: {generate: {fruits: 7}}\n"},
