@@ -26,6 +26,7 @@ set(PICKOPT_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE P
 add_subdirectory(core)
 add_subdirectory(energy)
 add_subdirectory(solvers)
+add_subdirectory(allocation)
 add_subdirectory(calibration)
 add_subdirectory(experiments)
 

@@ -1,7 +1,7 @@
 file(GLOB descriptor_yaml CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/descriptors/*.yaml)
 pickopt_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_descriptors.cpp descriptor_files ${descriptor_yaml})
 pickopt_library(experiments
-  DEPS pickopt::core pickopt::solvers pickopt::energy pickopt::calibration
+  DEPS pickopt::core pickopt::solvers pickopt::energy pickopt::calibration pickopt::allocation
        nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS yaml-cpp)
 target_sources(pickopt_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_descriptors.cpp)

@@ -26,6 +26,7 @@ target_compile_definitions(pickopt_test_support INTERFACE PICKOPT_SOURCE_DIR="${
 pickopt_test_suite(core DEPS pickopt::core)
 pickopt_test_suite(energy DEPS pickopt::energy)
 pickopt_test_suite(solvers DEPS pickopt::solvers)
+pickopt_test_suite(allocation DEPS pickopt::allocation)
 pickopt_test_suite(calibration DEPS pickopt::calibration)
 pickopt_test_suite(experiments DEPS pickopt::experiments)
 

@@ -63,6 +63,7 @@ void add_commands(CLI::App& app, Output& out) {
   pickopt::cli::add_tasks_command(app, out);
   pickopt::cli::add_plot_command(app, out);
   pickopt::cli::add_plan_command(app, out);
+  pickopt::cli::add_allocate_command(app, out);
 }
 
 Outcome run(CLI::App& app, int argc, char** argv, Output& out) {

@@ -112,6 +112,7 @@ void add_validate_command(CLI::App& app, Output& out);    // experiments/cli/cmd
 void add_tasks_command(CLI::App& app, Output& out);       // experiments/cli/cmd_run.cpp
 void add_plot_command(CLI::App& app, Output& out);        // experiments/cli/cmd_plot.cpp
 void add_plan_command(CLI::App& app, Output& out);        // experiments/cli/cmd_plan.cpp
+void add_allocate_command(CLI::App& app, Output& out);    // experiments/cli/cmd_allocate.cpp
 
 /// A sweep stopped by Ctrl-C: its finished rows are kept; the message says how to resume (exit code 130).
 class Interrupted : public std::runtime_error {

@@ -1,0 +1,114 @@
+#pragma once
+// Multiple arms picking one plane of fruit (issue 12; Zhang et al. 2024 section 4.1, Figs. 13-14, Tables 7-9).
+//
+// An AllocationProblem is a set of arms, each with a home on the plane and the set of fruits it reaches, and the
+// fruits. Its regions (Zhang's P1..Pb) partition the fruits by the set of arms that reach them; fruits no arm reaches
+// are reported, never allocated. Allocation methods are registered by name (core/registry.hpp, as the solvers):
+//   zhang-greedy    Zhang 4.1: a region reached by one arm goes to it; the shared regions, in increasing order of how
+//                   many arms reach them, each whole to the reaching arm with the least task volume so far
+//   balanced-fruit  single fruits of shared regions (not whole regions), minimising the largest task volume (exact:
+//                   max-flow with a capacity per arm, the least capacity that lets every reachable fruit through)
+//   makespan        allocation and sequencing together, minimising the system time (the longest arm's optimal tour):
+//                   branch and bound over the shared fruits with optimal per-arm tours as bounds (proven optimal
+//                   within its limits; beyond them the best greedy allocation, not proven)
+// Each arm's tour is closed: from its home through its fruits and back (Zhang 5.4: the arm starts from its initial
+// pose). Task volume = number of fruits (Zhang Tables 7-8). Costs: straight-line distance on the plane (m).
+// The collision rule of the paper holds for zhang-greedy (a shared region is worked by one arm); balanced-fruit and
+// makespan share regions fruit by fruit, with no separation model yet.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pickopt/core/errors.hpp"
+#include "pickopt/core/fruits.hpp"
+#include "pickopt/core/options.hpp"
+#include "pickopt/core/registry.hpp"
+#include "pickopt/solvers/solver.hpp"
+
+namespace pickopt::allocation {
+
+/// Most arms a layout may have (a region is a bit set of arms).
+inline constexpr std::size_t kMaxArms = 32;
+
+struct Arm {
+  std::string name;
+  Eigen::Vector2d base = Eigen::Vector2d::Zero();  ///< on the plane (m)
+  Eigen::Vector2d home = Eigen::Vector2d::Zero();  ///< where its tour starts and ends (m)
+};
+
+struct AllocationProblem {
+  std::vector<Arm> arms;
+  std::vector<Eigen::Vector2d> fruits;  ///< on the plane (m)
+  std::vector<std::string> fruit_ids;
+  std::vector<std::uint32_t> reach;     ///< per fruit: bit a set when arm a reaches it
+};
+
+/// Zhang's idealised row (and the `allocate --arms` contract): arms k = 0..M-1 with bases and homes at (k S, 0) on
+/// the fruits' plane, each reaching the closed disc of radius R around its base. InputError at the given options
+/// for M outside 1..kMaxArms, S <= 0 (overlapping bases) or R <= 0, and at the fruits' source for fruits whose
+/// heights differ by more than 1 mm (not on one plane).
+struct RowLayout {
+  std::size_t arms = 2;
+  double spacing_m = 1.0;
+  double reach_radius_m = 0.8;
+  InputError::Where arms_where{"option", 0, "arms"}, spacing_where{"option", 0, "spacing"}, reach_where{"option", 0, "reach_radius"};
+};
+AllocationProblem row_problem(const RowLayout& layout, const std::vector<Fruit>& fruits, const std::string& fruits_source);
+
+/// One region: the arms that reach its fruits (bit set) and the fruits (indices), in the order of regions():
+/// first the single-arm regions by arm, then by how many arms reach them, then by the lowest arm set.
+struct Region {
+  std::uint32_t arms = 0;
+  std::vector<std::size_t> fruits;
+};
+std::vector<Region> regions(const AllocationProblem& p);
+/// The fruits no arm reaches.
+std::vector<std::size_t> unreachable(const AllocationProblem& p);
+
+/// One arm's work: its fruits in visiting order and its closed tour's length.
+struct ArmPlan {
+  std::vector<std::size_t> order;  ///< fruit indices in visiting order
+  double length_m = 0;
+  bool proven_optimal = false;     ///< the tour is a proven optimum for these fruits
+};
+
+struct AllocationResult {
+  std::string method;
+  std::vector<ArmPlan> arms;
+  std::vector<std::size_t> unreachable;
+  double makespan_m = 0;            ///< the longest arm tour
+  bool proven_optimal = false;      ///< the makespan is a proven optimum over every allocation (method makespan)
+  std::string message;
+};
+
+/// How each arm's fruits are sequenced: a registered sequencing solver (closed tour from the home). Sets of at most
+/// `exact_max_fruits` fruits are solved by held-karp with a proof whatever the solver.
+struct Sequencer {
+  std::string solver = "ls";
+  Settings settings;
+  solvers::Budget budget;
+  std::uint64_t seed = 1;
+  std::size_t exact_max_fruits = 12;
+  InputError::Where where{"option", 0, "sequencer"};
+};
+/// The closed tour of `fruits` from arm a's home.
+ArmPlan sequence_arm(const AllocationProblem& p, std::size_t arm, const std::vector<std::size_t>& fruits, const Sequencer& s);
+
+/// An allocation method: assigns every reachable fruit to one arm that reaches it, and sequences each arm.
+class AllocationMethod {
+ public:
+  virtual ~AllocationMethod() = default;
+  virtual AllocationResult allocate(const AllocationProblem& p, const Sequencer& s) const = 0;
+};
+
+using AllocationRegistry = Registry<std::unique_ptr<AllocationMethod>>;
+/// zhang-greedy, balanced-fruit, makespan.
+const AllocationRegistry& allocation_methods();
+
+/// The per-arm fruit sets of zhang-greedy and balanced-fruit (no sequencing), for tests and the makespan bound.
+std::vector<std::vector<std::size_t>> zhang_greedy_sets(const AllocationProblem& p);
+std::vector<std::vector<std::size_t>> balanced_fruit_sets(const AllocationProblem& p);
+
+}  // namespace pickopt::allocation

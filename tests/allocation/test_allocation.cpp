@@ -1,0 +1,222 @@
+// Issue 12, multi-arm allocation (allocation/allocation.hpp): regions of a row of arms against their analytic
+// construction, Zhang's greedy against hand-worked allocations written from the paper's rule (4.1), the balanced
+// allocation's least largest volume against brute force, makespan against brute force over every allocation and
+// never worse than the greedy, every fruit allocated once or reported unreachable, and bad layouts.
+#include <gmock/gmock.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "pickopt/allocation/allocation.hpp"
+#include "pickopt/core/rng.hpp"
+#include "pickopt_test.hpp"
+
+namespace pickopt::allocation {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<Fruit> fruits_at(const std::vector<Eigen::Vector2d>& xy, double z = 0.6) {
+  std::vector<Fruit> f;
+  for (std::size_t i = 0; i < xy.size(); ++i) f.push_back({std::to_string(i + 1), Eigen::Vector3d(xy[i].x(), xy[i].y(), z), 0});
+  return f;
+}
+
+std::vector<Fruit> random_fruits(std::size_t n, std::size_t arms, std::uint64_t seed) {
+  Rng rng(seed, 0);
+  std::vector<Eigen::Vector2d> xy;
+  while (xy.size() < n) {  // inside the union of the discs (0.8 m around k x 1 m), as Zhang generates them
+    const Eigen::Vector2d q(rng.uniform(-0.8, static_cast<double>(arms - 1) + 0.8), rng.uniform(-0.8, 0.8));
+    for (std::size_t a = 0; a < arms; ++a)
+      if ((q - Eigen::Vector2d(static_cast<double>(a), 0)).norm() <= 0.8) {
+        xy.push_back(q);
+        break;
+      }
+  }
+  return fruits_at(xy);
+}
+
+AllocationProblem row(std::size_t arms, const std::vector<Fruit>& f) {
+  RowLayout l;
+  l.arms = arms;
+  return row_problem(l, f, "fruits.csv");
+}
+
+/// Every reachable fruit exactly once, to an arm that reaches it.
+void expect_partition(const AllocationProblem& p, const std::vector<std::vector<std::size_t>>& sets) {
+  std::vector<int> seen(p.fruits.size(), 0);
+  for (std::size_t a = 0; a < sets.size(); ++a)
+    for (const auto f : sets[a]) {
+      ++seen[f];
+      EXPECT_TRUE(p.reach[f] >> a & 1u) << "fruit " << f << " to arm " << a << " which does not reach it";
+    }
+  for (std::size_t f = 0; f < p.fruits.size(); ++f) EXPECT_EQ(seen[f], p.reach[f] ? 1 : 0) << "fruit " << f;
+}
+
+/// The least makespan over every allocation, each arm's tour by brute force over its orders.
+double brute_makespan(const AllocationProblem& p) {
+  auto tour = [&](std::size_t a, std::vector<std::size_t> s) {
+    std::sort(s.begin(), s.end());
+    double best = std::numeric_limits<double>::infinity();
+    do {
+      Eigen::Vector2d at = p.arms[a].home;
+      double l = 0;
+      for (const auto f : s) l += (p.fruits[f] - at).norm(), at = p.fruits[f];
+      best = std::min(best, l + (p.arms[a].home - at).norm());
+    } while (std::next_permutation(s.begin(), s.end()));
+    return best;
+  };
+  std::vector<std::size_t> reachable;
+  for (std::size_t f = 0; f < p.fruits.size(); ++f)
+    if (p.reach[f]) reachable.push_back(f);
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> choice(reachable.size(), 0);
+  while (true) {
+    std::vector<std::vector<std::size_t>> sets(p.arms.size());
+    bool ok = true;
+    for (std::size_t k = 0; k < reachable.size() && ok; ++k) {
+      ok = p.reach[reachable[k]] >> choice[k] & 1u;
+      sets[choice[k]].push_back(reachable[k]);
+    }
+    if (ok) {
+      double m = 0;
+      for (std::size_t a = 0; a < sets.size(); ++a) m = std::max(m, tour(a, sets[a]));
+      best = std::min(best, m);
+    }
+    std::size_t k = 0;
+    while (k < choice.size() && ++choice[k] == p.arms.size()) choice[k++] = 0;
+    if (k == choice.size()) break;
+  }
+  return best;
+}
+
+TEST(Regions, TwoAndThreeArmsInARowMatchTheDiscConstruction) {
+  // two discs of 0.8 m, 1 m apart: left only, right only, both (Zhang Fig. 13: P1, P2, P3)
+  const auto two = row(2, fruits_at({{-0.5, 0}, {0.5, 0.2}, {1.7, 0}, {0.45, -0.3}, {3, 0}}));
+  const auto r2 = regions(two);
+  ASSERT_EQ(r2.size(), 3u);
+  EXPECT_EQ(r2[0].arms, 1u);
+  EXPECT_EQ(r2[0].fruits, (std::vector<std::size_t>{0}));
+  EXPECT_EQ(r2[1].arms, 2u);
+  EXPECT_EQ(r2[2].arms, 3u);
+  EXPECT_EQ(r2[2].fruits, (std::vector<std::size_t>{1, 3}));
+  EXPECT_EQ(unreachable(two), (std::vector<std::size_t>{4}));
+  // three in a row: the outer discs (2 m apart) do not meet, so at most 5 regions; every fruit's arm set is
+  // exactly the discs that contain it
+  const auto three = row(3, random_fruits(200, 3, 4));
+  for (std::size_t f = 0; f < three.fruits.size(); ++f) {
+    EXPECT_FALSE((three.reach[f] & 5u) == 5u) << "fruit " << f << " reached by arms 1 and 3";
+    for (std::size_t a = 0; a < 3; ++a)
+      EXPECT_EQ(static_cast<bool>(three.reach[f] >> a & 1u), (three.fruits[f] - Eigen::Vector2d(static_cast<double>(a), 0)).norm() <= 0.8);
+  }
+  EXPECT_EQ(regions(three).size(), 5u);
+}
+
+TEST(ZhangGreedy, HandWorkedAllocationsFromThePapersRule) {
+  // Zhang Table 7, group 20: P1 5, P2 12, P3 3 -> R1 8, R2 12 (the shared region goes whole to the smaller arm)
+  std::vector<Eigen::Vector2d> xy;
+  for (int i = 0; i < 5; ++i) xy.push_back({-0.6 + 0.05 * i, 0.1});   // left only
+  for (int i = 0; i < 12; ++i) xy.push_back({1.3 + 0.02 * i, 0.1});  // right only
+  for (int i = 0; i < 3; ++i) xy.push_back({0.5, -0.2 + 0.1 * i});   // both
+  const auto p = row(2, fruits_at(xy));
+  const auto sets = zhang_greedy_sets(p);
+  EXPECT_EQ(sets[0].size(), 8u);
+  EXPECT_EQ(sets[1].size(), 12u);
+  expect_partition(p, sets);
+  // ties in volume go to the lower arm. Singles: fruit 1 -> arm 1, fruit 6 (x = 1, y = 0.2) -> arm 2, fruit 2 -> arm 3
+  // (volumes 1, 1, 1); region {1, 2} (fruit 3): tie -> arm 1; region {2, 3} (fruits 4, 5): tie -> arm 2
+  const auto tie = row(3, fruits_at({{-0.5, 0}, {2.5, 0}, {0.5, 0}, {1.5, 0}, {1.5, 0.1}, {1, 0.2}}));
+  const auto t = zhang_greedy_sets(tie);
+  EXPECT_EQ(t[0], (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(t[1], (std::vector<std::size_t>{3, 4, 5}));
+  EXPECT_EQ(t[2], (std::vector<std::size_t>{1}));
+}
+
+TEST(BalancedFruit, ItsLargestVolumeIsTheLeastOverEveryAllocation) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const auto p = row(seed % 2 ? 2 : 3, random_fruits(9, seed % 2 ? 2 : 3, seed));
+    const auto sets = balanced_fruit_sets(p);
+    expect_partition(p, sets);
+    std::size_t largest = 0;
+    for (const auto& s : sets) largest = std::max(largest, s.size());
+    // brute force over every allocation of the reachable fruits
+    std::size_t best = p.fruits.size();
+    const std::size_t m = p.arms.size();
+    std::vector<std::size_t> choice(p.fruits.size(), 0);
+    while (true) {
+      std::vector<std::size_t> vol(m, 0);
+      bool ok = true;
+      for (std::size_t f = 0; f < p.fruits.size() && ok; ++f) ok = p.reach[f] >> choice[f] & 1u, ++vol[choice[f]];
+      if (ok) best = std::min(best, *std::max_element(vol.begin(), vol.end()));
+      std::size_t k = 0;
+      while (k < choice.size() && ++choice[k] == m) choice[k++] = 0;
+      if (k == choice.size()) break;
+    }
+    EXPECT_EQ(largest, best) << "seed " << seed;
+    std::size_t greedy = 0;
+    for (const auto& s : zhang_greedy_sets(p)) greedy = std::max(greedy, s.size());
+    EXPECT_LE(largest, greedy);
+  }
+}
+
+TEST(Makespan, EqualsBruteForceWithAProofAndIsNeverWorseThanTheGreedy) {
+  const Sequencer s;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::size_t arms = seed % 3 == 0 ? 3 : 2;
+    const auto p = row(arms, random_fruits(7, arms, seed));
+    const AllocationResult r = allocation_methods().create("makespan")->allocate(p, s);
+    EXPECT_TRUE(r.proven_optimal) << r.message;
+    EXPECT_NEAR(r.makespan_m, brute_makespan(p), 1e-9) << "seed " << seed;
+    const AllocationResult g = allocation_methods().create("zhang-greedy")->allocate(p, s);
+    EXPECT_LE(r.makespan_m, g.makespan_m + 1e-12);
+    std::vector<std::vector<std::size_t>> sets;
+    for (const auto& a : r.arms) sets.push_back(a.order);
+    expect_partition(p, sets);
+    for (std::size_t a = 0; a < r.arms.size(); ++a) {  // each arm's length is its order's closed tour
+      Eigen::Vector2d at = p.arms[a].home;
+      double l = 0;
+      for (const auto f : r.arms[a].order) l += (p.fruits[f] - at).norm(), at = p.fruits[f];
+      EXPECT_NEAR(r.arms[a].length_m, l + (p.arms[a].home - at).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(Makespan, BeyondItsLimitsItIsTheBetterGreedyAndSaysItIsNotProven) {
+  const auto p = row(2, random_fruits(40, 2, 3));
+  Settings tight;
+  tight.push_back({"max_shared", "2", {"test", 0, "max_shared"}});
+  const AllocationResult r = allocation_methods().create("makespan", tight)->allocate(p, Sequencer{});
+  EXPECT_FALSE(r.proven_optimal);
+  EXPECT_THAT(r.message, HasSubstr("not proven"));
+  EXPECT_LE(r.makespan_m, allocation_methods().create("zhang-greedy")->allocate(p, Sequencer{}).makespan_m + 1e-12);
+}
+
+TEST(Layouts, BadRowsAndFruitsOffThePlaneAreInputErrors) {
+  const auto f = fruits_at({{0.1, 0.1}});
+  RowLayout l;
+  l.arms = 0;
+  auto e = test::input_error([&] { row_problem(l, f, "f.csv"); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->where().key, "arms");
+  l.arms = 2;
+  l.spacing_m = 0;
+  e = test::input_error([&] { row_problem(l, f, "f.csv"); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_THAT(e->what(), HasSubstr("overlap"));
+  l.spacing_m = 1;
+  l.reach_radius_m = -1;
+  EXPECT_TRUE(test::input_error([&] { row_problem(l, f, "f.csv"); }).has_value());
+  auto off = fruits_at({{0.1, 0.1}, {0.2, 0.1}});
+  off[1].position_m.z() = 0.9;
+  e = test::input_error([&] { row(2, off); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->where().file, "fruits.csv");
+  EXPECT_THAT(e->where().key, HasSubstr("row 2"));
+  const auto unknown = test::input_error([] { allocation_methods().create("greedy", {}, {"option", 0, "--method"}); });
+  ASSERT_TRUE(unknown.has_value());
+  EXPECT_THAT(unknown->allowed(), HasSubstr("zhang-greedy"));
+}
+
+}  // namespace
+}  // namespace pickopt::allocation
