@@ -1,6 +1,6 @@
 NAME : atsp3
 TYPE : ATSP
-COMMENT : asymmetric
+COMMENT : asymmetric, hand-written seed
 DIMENSION : 3
 EDGE_WEIGHT_TYPE : EXPLICIT
 EDGE_WEIGHT_FORMAT : FULL_MATRIX

@@ -1,5 +1,6 @@
 NAME : ceil4
 TYPE : TSP
+COMMENT : hand-written seed (made-up points)
 DIMENSION : 4
 EDGE_WEIGHT_TYPE : CEIL_2D
 NODE_COORD_TYPE : TWOD_COORDS
