@@ -79,30 +79,60 @@ const std::vector<std::string>& energy_fit_terms() {
   return t;
 }
 
-std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std::string& source) {
+namespace {
+
+/// A comma-separated table with a header line: blank lines and '#' comments skipped, every row as many cells as the
+/// header (InputError at file:line otherwise). Shared by the runs file and the current logs.
+struct CsvTable {
+  std::vector<std::string> header;
+  int header_line = 0;
+  struct Row {
+    int line;
+    std::vector<std::string> cells;
+  };
+  std::vector<Row> rows;
+};
+CsvTable read_csv_table(const std::string& text, const std::string& source, const std::string& allowed) {
   const auto lines = split_lines(text);
-  std::size_t first = 0;
-  while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
+  CsvTable t;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string l = trim(lines[i]);
+    if (l.empty() || l[0] == '#') continue;
+    const int lineno = static_cast<int>(i + 1);
+    auto cells = split_trimmed(lines[i], ',');
+    if (t.header_line == 0) {
+      t.header = std::move(cells);
+      t.header_line = lineno;
+      continue;
+    }
+    if (cells.size() != t.header.size())
+      throw InputError({source, lineno, ""}, l, fmt::format("{} cells, the header has {}", cells.size(), t.header.size()), allowed);
+    t.rows.push_back({lineno, std::move(cells)});
+  }
+  if (t.header_line == 0) throw InputError({source, 0, ""}, "", "no header", allowed);
+  return t;
+}
+
+}  // namespace
+
+std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std::string& source) {
   const std::string allowed = "a CSV with the header id,measured_wh,time_s[,mech_positive_j][,copper_a2s][,rotation_rad][,currents][,plan]";
-  if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
-  const auto header = split_trimmed(lines[first], ',');
+  const CsvTable table = read_csv_table(text, source, allowed);
+  const auto& header = table.header;
+  const int header_line = table.header_line;
   std::map<std::string, std::size_t> col;
   for (std::size_t c = 0; c < header.size(); ++c) {
     static const std::vector<std::string> known{"id", "measured_wh", "time_s", "mech_positive_j", "copper_a2s", "rotation_rad", "currents", "plan"};
     if (std::find(known.begin(), known.end(), header[c]) == known.end())
-      throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "unknown column" + did_you_mean(header[c], known), joined(known));
-    if (!col.emplace(header[c], c).second) throw InputError({source, static_cast<int>(first + 1), header[c]}, header[c], "column given twice", allowed);
+      throw InputError({source, header_line, header[c]}, header[c], "unknown column" + did_you_mean(header[c], known), joined(known));
+    if (!col.emplace(header[c], c).second) throw InputError({source, header_line, header[c]}, header[c], "column given twice", allowed);
   }
   for (const char* required : {"id", "measured_wh", "time_s"})
-    if (!col.count(required)) throw InputError({source, static_cast<int>(first + 1), required}, "", "missing column", allowed);
+    if (!col.count(required)) throw InputError({source, header_line, required}, "", "missing column", allowed);
   std::vector<MeasuredRun> runs;
-  for (std::size_t i = first + 1; i < lines.size(); ++i) {
-    const std::string l = trim(lines[i]);
-    if (l.empty() || l[0] == '#') continue;
-    const int lineno = static_cast<int>(i + 1);
-    const auto cells = split_trimmed(lines[i], ',');
-    if (cells.size() != header.size())
-      throw InputError({source, lineno, ""}, l, fmt::format("{} cells, the header has {}", cells.size(), header.size()), allowed);
+  for (const auto& row : table.rows) {
+    const int lineno = row.line;
+    const auto& cells = row.cells;
     MeasuredRun r;
     r.line = lineno;
     r.id = cells[col["id"]];
@@ -146,24 +176,18 @@ std::vector<MeasuredRun> parse_measured_runs(const std::string& text, const std:
 }
 
 double current_log_a2s(const std::string& text, const std::string& source) {
-  const auto lines = split_lines(text);
   const std::string allowed = "a CSV with the header t_s,<one current column per joint> (A), time strictly increasing";
-  std::size_t first = 0;
-  while (first < lines.size() && (trim(lines[first]).empty() || trim(lines[first])[0] == '#')) ++first;
-  if (first == lines.size()) throw InputError({source, 0, ""}, "", "no header", allowed);
-  const auto header = split_trimmed(lines[first], ',');
+  const auto lines = split_lines(text);
+  const CsvTable table = read_csv_table(text, source, allowed);
+  const auto& header = table.header;
   if (header.empty() || header[0] != "t_s" || header.size() < 2 || header.size() > 1 + static_cast<std::size_t>(kMaxJoints))
-    throw InputError({source, static_cast<int>(first + 1), header.empty() ? "" : header[0]}, trim(lines[first]),
+    throw InputError({source, table.header_line, header.empty() ? "" : header[0]}, trim(lines[static_cast<std::size_t>(table.header_line - 1)]),
                      "not a current log header", "t_s then 1 to 12 current columns");
   double integral = 0, t_prev = 0, sq_prev = 0;
   int rows = 0, prev_line = 0;
-  for (std::size_t i = first + 1; i < lines.size(); ++i) {
-    const std::string l = trim(lines[i]);
-    if (l.empty() || l[0] == '#') continue;
-    const int lineno = static_cast<int>(i + 1);
-    const auto cells = split_trimmed(lines[i], ',');
-    if (cells.size() != header.size())
-      throw InputError({source, lineno, ""}, l, fmt::format("{} cells, the header has {}", cells.size(), header.size()), allowed);
+  for (const auto& row : table.rows) {
+    const int lineno = row.line;
+    const auto& cells = row.cells;
     const double t = parse_real(cells[0], {source, lineno, "t_s"}, -kMaxQuantity, kMaxQuantity);
     double sq = 0;
     for (std::size_t c = 1; c < cells.size(); ++c) {
