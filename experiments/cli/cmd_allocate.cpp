@@ -65,13 +65,13 @@ void add_allocate_command(CLI::App& app, Output& out) {
         arms.push_back({{"arm", a + 1},
                         {"fruits", rows(fruits)},
                         {"order", rows(r.arms[a].order)},
-                        {"length", r.arms[a].length_m},
+                        {"length", r.arms[a].length_m}, {"cost", r.arms[a].cost},
                         {"task_volume", fruits.size()},
                         {"tour_proven_optimal", r.arms[a].proven_optimal}});
       }
       for (const auto& g : regions) reg.push_back({{"arms", arm_numbers(g.arms)}, {"fruits", g.fruits.size()}, {"rows", rows(g.fruits)}});
       out.json({{"method", r.method},
-                {"makespan", r.makespan_m},
+                {"makespan", r.makespan},
                 {"makespan_unit", "m (the longest arm's closed tour on the plane)"},
                 {"arms", arms},
                 {"regions", reg},
@@ -87,7 +87,7 @@ void add_allocate_command(CLI::App& app, Output& out) {
     for (std::size_t a = 0; a < r.arms.size(); ++a)
       at.row({std::to_string(a + 1), std::to_string(r.arms[a].order.size()), fmt::format("{:.4f}", r.arms[a].length_m), rows(r.arms[a].order).dump()});
     out.text += at.str();
-    out.line(fmt::format("{}: makespan {:.4f} m{}; {} unreachable{}", r.method, r.makespan_m, r.proven_optimal ? " (proven optimal)" : "",
+    out.line(fmt::format("{}: makespan {:.4f} m{}; {} unreachable{}", r.method, r.makespan, r.proven_optimal ? " (proven optimal)" : "",
                          r.unreachable.size(), r.message.empty() ? "" : "; " + r.message));
   });
 }

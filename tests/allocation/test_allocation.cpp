@@ -167,9 +167,9 @@ TEST(Makespan, EqualsBruteForceWithAProofAndIsNeverWorseThanTheGreedy) {
     const auto p = row(arms, random_fruits(7, arms, seed));
     const AllocationResult r = allocation_methods().create("makespan")->allocate(p, s);
     EXPECT_TRUE(r.proven_optimal) << r.message;
-    EXPECT_NEAR(r.makespan_m, brute_makespan(p), 1e-9) << "seed " << seed;
+    EXPECT_NEAR(r.makespan, brute_makespan(p), 1e-9) << "seed " << seed;
     const AllocationResult g = allocation_methods().create("zhang-greedy")->allocate(p, s);
-    EXPECT_LE(r.makespan_m, g.makespan_m + 1e-12);
+    EXPECT_LE(r.makespan, g.makespan + 1e-12);
     std::vector<std::vector<std::size_t>> sets;
     for (const auto& a : r.arms) sets.push_back(a.order);
     expect_partition(p, sets);
@@ -189,7 +189,7 @@ TEST(Makespan, BeyondItsLimitsItIsTheBetterGreedyAndSaysItIsNotProven) {
   const AllocationResult r = allocation_methods().create("makespan", tight)->allocate(p, Sequencer{});
   EXPECT_FALSE(r.proven_optimal);
   EXPECT_THAT(r.message, HasSubstr("not proven"));
-  EXPECT_LE(r.makespan_m, allocation_methods().create("zhang-greedy")->allocate(p, Sequencer{}).makespan_m + 1e-12);
+  EXPECT_LE(r.makespan, allocation_methods().create("zhang-greedy")->allocate(p, Sequencer{}).makespan + 1e-12);
 }
 
 TEST(Layouts, BadRowsAndFruitsOffThePlaneAreInputErrors) {

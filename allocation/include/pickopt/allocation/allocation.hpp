@@ -43,7 +43,15 @@ struct AllocationProblem {
   std::vector<Eigen::Vector2d> fruits;  ///< on the plane (m)
   std::vector<std::string> fruit_ids;
   std::vector<std::uint32_t> reach;     ///< per fruit: bit a set when arm a reaches it
+  /// Per arm: the cost of its moves over nodes 0 = its home and 1 + f = fruit f (only the home and the fruits it
+  /// reaches are read). It must obey the triangle inequality: the makespan bound relies on a tour never getting
+  /// cheaper when a fruit is added. Empty: the straight-line distance on the plane for every arm.
+  std::vector<std::shared_ptr<const CostModel>> costs;
+  std::string cost_unit = "m";          ///< of the costs: "m" (distance) or "s" (motion time with dwell)
 };
+
+/// Arm a's cost from node i to node j (0 = home, 1 + f = fruit f).
+double arm_cost(const AllocationProblem& p, std::size_t arm, std::size_t from, std::size_t to);
 
 /// Zhang's idealised row (and the `allocate --arms` contract): arms k = 0..M-1 with bases and homes at (k S, 0) on
 /// the fruits' plane, each reaching the closed disc of radius R around its base. InputError at the given options
@@ -70,7 +78,8 @@ std::vector<std::size_t> unreachable(const AllocationProblem& p);
 /// One arm's work: its fruits in visiting order and its closed tour's length.
 struct ArmPlan {
   std::vector<std::size_t> order;  ///< fruit indices in visiting order
-  double length_m = 0;
+  double cost = 0;                 ///< of the closed tour, in the problem's cost_unit
+  double length_m = 0;             ///< the closed tour's straight-line length on the plane
   bool proven_optimal = false;     ///< the tour is a proven optimum for these fruits
 };
 
@@ -78,7 +87,7 @@ struct AllocationResult {
   std::string method;
   std::vector<ArmPlan> arms;
   std::vector<std::size_t> unreachable;
-  double makespan_m = 0;            ///< the longest arm tour
+  double makespan = 0;              ///< the costliest arm tour, in the problem's cost_unit
   bool proven_optimal = false;      ///< the makespan is a proven optimum over every allocation (method makespan)
   std::string message;
 };

@@ -1,0 +1,26 @@
+#pragma once
+// Helpers shared by the allocation methods' translation units (not installed).
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "pickopt/allocation/allocation.hpp"
+
+namespace pickopt::allocation::detail {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+inline int arm_count(std::uint32_t mask) { return std::popcount(mask); }
+
+/// The costliest arm tour.
+double makespan_of(const std::vector<ArmPlan>& arms);
+
+/// Each arm's set sequenced (sequence_arm), the unreachable fruits and the makespan.
+AllocationResult sequenced(const AllocationProblem& p, const std::vector<std::vector<std::size_t>>& sets, const Sequencer& s,
+                           const char* method);
+
+/// Registers `makespan` (makespan.cpp).
+void add_makespan(AllocationRegistry& reg);
+
+}  // namespace pickopt::allocation::detail
