@@ -1,94 +1,89 @@
-// pickopt allocate: multi-arm task allocation (allocation/allocation.hpp) on Zhang's idealised row of arms.
-// Option parsing and printing only.
+// pickopt allocate: multi-arm task allocation (allocation/allocation.hpp, experiments/allocate.hpp) on Zhang's
+// idealised row of arms (--arms) or a layout file (--layout). Option parsing and printing only.
 #include <fmt/format.h>
 
-#include <bit>
+#include <cmath>
 #include <limits>
 
-#include "pickopt/allocation/allocation.hpp"
 #include "pickopt/core/fruits.hpp"
+#include "pickopt/experiments/allocate.hpp"
 #include "pickopt/experiments/cli.hpp"
 
 namespace pickopt::cli {
-namespace {
-
-nlohmann::json rows(const std::vector<std::size_t>& fruits) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto f : fruits) a.push_back(f + 1);  // 1-based rows of the fruit file
-  return a;
-}
-
-nlohmann::json arm_numbers(std::uint32_t mask) {
-  nlohmann::json a = nlohmann::json::array();
-  for (std::size_t k = 0; k < allocation::kMaxArms; ++k)
-    if (mask >> k & 1u) a.push_back(k + 1);
-  return a;
-}
-
-}  // namespace
 
 void add_allocate_command(CLI::App& app, Output& out) {
   auto* sub = app.add_subcommand("allocate", "multi-arm task allocation: regions, fruits per arm, each arm's tour, the system makespan");
-  static allocation::RowLayout layout;
-  static std::string fruits_path, method = "makespan";
+  static experiments::AllocateRequest q;
+  static std::string fruits_path, layout_path, objective = "distance", profile = "trapezoid";
   static std::vector<std::string> sets;
-  static allocation::Sequencer seq;
   static Format format = Format::Table;
-  layout.arms_where = option_where("--arms");
-  layout.spacing_where = option_where("--spacing");
-  layout.reach_where = option_where("--reach-radius");
-  seq.where = option_where("--sequencer");
-  add_integer_option(sub, "--arms", layout.arms, std::size_t{0}, std::size_t{1000},
-                     "arms in a row, bases and homes at (k S, 0) on the fruits' plane (Zhang: 2, 3, 4, 6)");
-  add_real_option(sub, "--spacing", layout.spacing_m, -1e6, 1e6, "distance between neighbouring bases, m (Zhang: 1)");
-  add_real_option(sub, "--reach-radius", layout.reach_radius_m, -1e6, 1e6, "each arm reaches the disc of this radius around its base, m (Zhang: 0.8)");
-  sub->add_option("--fruits", fruits_path, "fruit CSV id,x,y,z in metres, all on one plane (x, y used)")->required();
-  sub->add_option("--method", method, "allocation method: " + allocation::allocation_methods().names())->capture_default_str();
-  sub->add_option("--set", sets, "allocation method option key=value (repeatable; makespan: max_shared, max_arm_fruits, max_time_s)");
-  sub->add_option("--sequencer", seq.solver, "solver of each arm's tour beyond exact_max_fruits fruits (pickopt solvers)")->capture_default_str();
-  add_integer_option(sub, "--exact-max-fruits", seq.exact_max_fruits, std::size_t{0}, std::size_t{20},
+  q.row.arms_where = option_where("--arms");
+  q.row.spacing_where = option_where("--spacing");
+  q.row.reach_where = option_where("--reach-radius");
+  q.sequencer.where = option_where("--sequencer");
+  q.method_where = option_where("--method");
+  q.objective_where = option_where("--objective");
+  auto* layout = sub->add_option("--layout", layout_path, "multi-arm layout YAML: plane height, robot and home per arm, row or explicit bases, reach ik|circle");
+  auto* arms = add_integer_option(sub, "--arms", q.row.arms, std::size_t{0}, std::size_t{1000},
+                                  "idealised row: arms with bases and homes at (k S, 0) on the fruits' plane (Zhang: 2, 3, 4, 6)");
+  auto* spacing = add_real_option(sub, "--spacing", q.row.spacing_m, -1e6, 1e6, "idealised row: distance between neighbouring bases, m (Zhang: 1)");
+  auto* radius = add_real_option(sub, "--reach-radius", q.row.reach_radius_m, -1e6, 1e6, "idealised row: each arm reaches the disc of this radius, m (Zhang: 0.8)");
+  for (auto* o : {arms, spacing, radius}) o->excludes(layout);
+  sub->add_option("--fruits", fruits_path, "fruit CSV id,x,y,z in metres, all on one plane (the layout's plane_height_m)")->required();
+  sub->add_option("--method", q.method, "allocation method: " + allocation::allocation_methods().names())->capture_default_str();
+  std::string options;
+  for (const auto& m : allocation::allocation_methods().list())
+    for (const auto& o : m.options) options += fmt::format("{}{} {}", options.empty() ? "" : ", ", m.name, o.name);
+  sub->add_option("--set", sets, "allocation method option key=value (repeatable): " + (options.empty() ? std::string("none") : options));
+  sub->add_option("--objective", objective, "what each arm's tour costs: distance (on the plane, m) or time (joint motion time + dwell, s; needs --layout)")
+      ->capture_default_str();
+  sub->add_option("--profile", profile, "joint velocity profile of the time objective: trapezoid or s-curve")->capture_default_str();
+  sub->add_option("--sequencer", q.sequencer.solver, "solver of each arm's tour beyond --exact-max-fruits fruits (pickopt solvers)")->capture_default_str();
+  add_integer_option(sub, "--exact-max-fruits", q.sequencer.exact_max_fruits, std::size_t{0}, std::size_t{20},
                      "arms with at most this many fruits get a held-karp tour with a proof");
-  add_seed_option(sub, "--seed", seq.seed, "seed of a stochastic sequencer");
+  add_seed_option(sub, "--seed", q.sequencer.seed, "seed of a stochastic sequencer");
   add_format_option(sub, format);
   sub->callback([&out] {
-    Settings settings;
-    for (const auto& s : sets) settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
-    const auto m = allocation::allocation_methods().create(method, settings, option_where("--method"));
-    const allocation::AllocationProblem p = allocation::row_problem(layout, read_fruits_csv(fruits_path), fruits_path);
-    const allocation::AllocationResult r = m->allocate(p, seq);
-    const auto regions = allocation::regions(p);
+    q.method_settings.clear();
+    for (const auto& s : sets) q.method_settings.push_back(parse_setting(s, {"command line", 0, "--set"}));
+    if (objective == "distance") q.objective = experiments::AllocationObjective::Distance;
+    else if (objective == "time") q.objective = experiments::AllocationObjective::Time;
+    else throw InputError(option_where("--objective"), objective, "unknown objective" + did_you_mean(objective, {"distance", "time"}), "distance, time");
+    if (profile == "trapezoid") q.motion.profile = energy::MotionProfile::Trapezoid;
+    else if (profile == "s-curve") q.motion.profile = energy::MotionProfile::SCurve;
+    else throw InputError(option_where("--profile"), profile, "unknown motion profile" + did_you_mean(profile, {"trapezoid", "s-curve"}), "trapezoid, s-curve");
+    if (!layout_path.empty()) q.layout = allocation::read_layout(layout_path);
+    q.fruits = read_fruits_csv(fruits_path);
+    q.fruits_source = fruits_path;
+    const experiments::AllocateOutcome o = experiments::run_allocate(q);
     if (format == Format::Json) {
-      nlohmann::json arms = nlohmann::json::array(), reg = nlohmann::json::array();
-      for (std::size_t a = 0; a < r.arms.size(); ++a) {
-        std::vector<std::size_t> fruits = r.arms[a].order;
-        std::sort(fruits.begin(), fruits.end());
-        arms.push_back({{"arm", a + 1},
-                        {"fruits", rows(fruits)},
-                        {"order", rows(r.arms[a].order)},
-                        {"length", r.arms[a].length_m}, {"cost", r.arms[a].cost},
-                        {"task_volume", fruits.size()},
-                        {"tour_proven_optimal", r.arms[a].proven_optimal}});
-      }
-      for (const auto& g : regions) reg.push_back({{"arms", arm_numbers(g.arms)}, {"fruits", g.fruits.size()}, {"rows", rows(g.fruits)}});
-      out.json({{"method", r.method},
-                {"makespan", r.makespan},
-                {"makespan_unit", "m (the longest arm's closed tour on the plane)"},
-                {"arms", arms},
-                {"regions", reg},
-                {"unreachable", rows(r.unreachable)},
-                {"proven_optimal", r.proven_optimal},
-                {"message", r.message}});
+      out.json(experiments::allocate_json(o));
       return;
     }
+    const auto& r = o.result;
+    const std::string unit = o.problem.cost_unit;
     Table rt({"region", "arms", "fruits"});
-    for (std::size_t k = 0; k < regions.size(); ++k) rt.row({fmt::format("P{}", k + 1), arm_numbers(regions[k].arms).dump(), std::to_string(regions[k].fruits.size())});
+    for (std::size_t k = 0; k < o.regions.size(); ++k) {
+      std::string names;
+      for (std::size_t a = 0; a < o.problem.arms.size(); ++a)
+        if (o.regions[k].arms >> a & 1u) names += (names.empty() ? "" : " ") + o.problem.arms[a].name;
+      rt.row({fmt::format("P{}", k + 1), names, std::to_string(o.regions[k].fruits.size())});
+    }
     out.text += rt.str();
-    Table at({"arm", "task volume", "tour (m)", "order (rows)"});
-    for (std::size_t a = 0; a < r.arms.size(); ++a)
-      at.row({std::to_string(a + 1), std::to_string(r.arms[a].order.size()), fmt::format("{:.4f}", r.arms[a].length_m), rows(r.arms[a].order).dump()});
+    Table at({"arm", "task volume", fmt::format("tour ({})", unit), "length (m)", "time (s)", "order (rows)"});
+    for (std::size_t a = 0; a < r.arms.size(); ++a) {
+      std::string order;
+      for (const auto f : r.arms[a].order) order += (order.empty() ? "" : " ") + std::to_string(f + 1);
+      at.row({o.problem.arms[a].name, std::to_string(r.arms[a].order.size()), fmt::format("{:.4f}", r.arms[a].cost), fmt::format("{:.4f}", r.arms[a].length_m),
+              std::isfinite(o.arm_time_s[a]) ? fmt::format("{:.3f}", o.arm_time_s[a]) : "-", order});
+    }
     out.text += at.str();
-    out.line(fmt::format("{}: makespan {:.4f} m{}; {} unreachable{}", r.method, r.makespan, r.proven_optimal ? " (proven optimal)" : "",
-                         r.unreachable.size(), r.message.empty() ? "" : "; " + r.message));
+    for (std::size_t a = 0; a < o.fits.size(); ++a)
+      out.line(fmt::format("{}: reach circle r = {:.4f} m (inner {:.4f} m), spread {:.4f} m over {} rays; {} of {} fruits judged otherwise by IK",
+                           o.problem.arms[a].name, o.fits[a].outer_radius_m, o.fits[a].inner_radius_m, std::max(o.fits[a].outer_spread_m, o.fits[a].inner_spread_m),
+                           o.fits[a].azimuths, o.fits[a].disagreements, o.fits[a].fruits));
+    out.line(fmt::format("{} ({} objective): makespan {:.4f} {}{}; {} unreachable{}", r.method, o.objective, r.makespan, unit,
+                         r.proven_optimal ? " (proven optimal)" : "", r.unreachable.size(), r.message.empty() ? "" : "; " + r.message));
   });
 }
 

@@ -72,5 +72,46 @@ TEST_F(CliAllocate, BadOptionsAreExit2NamingTheOption) {
   EXPECT_THAT(off.err, HasSubstr("plane"));
 }
 
+TEST_F(CliAllocate, ALayoutFileWithTheTimeObjectiveTimesEveryArmAndKeepsTheContract) {
+  const std::string layout = write("two.yaml", "plane_height_m: 0.6\nrobot: aubo_i5\napproach: vertical-up\npre_pick_offset_m: 0.1\n"
+                                               "dwell_s: 1\nrow: {arms: 2, spacing_m: 1.0}\n");
+  const auto r = run_pickopt({"allocate", "--layout", layout, "--fruits", fruits_, "--objective", "time", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["objective"], "time");
+  EXPECT_EQ(j["reach"], "ik");
+  EXPECT_TRUE(j["proven_optimal"].get<bool>()) << j.dump();
+  double slowest = 0;
+  std::size_t fruits = 0;
+  for (const auto& a : j["arms"]) {
+    EXPECT_NEAR(a["time_s"].get<double>(), a["cost"].get<double>(), 1e-9);
+    EXPECT_GE(a["cost"].get<double>(), 1.0 * static_cast<double>(a["fruits"].size()));  // at least the dwell
+    slowest = std::max(slowest, a["cost"].get<double>());
+    fruits += a["fruits"].size();
+  }
+  EXPECT_DOUBLE_EQ(j["makespan"].get<double>(), slowest);
+  EXPECT_EQ(fruits + j["unreachable"].size(), 9u);
+  EXPECT_THAT(j["unreachable"], ::testing::Contains(9));  // 3 m out
+  const auto circle = run_pickopt({"allocate", "--layout", write("c.yaml", "plane_height_m: 0.6\nrobot: aubo_i5\nreach: circle\nrow: {arms: 2, spacing_m: 1.0}\n"),
+                                   "--fruits", fruits_, "--format", "json"});
+  ASSERT_EQ(circle.exit_code, 0) << circle.err;
+  EXPECT_EQ(json::parse(circle.out)["circle_fit"].size(), 2u);
+}
+
+TEST_F(CliAllocate, ALayoutExcludesTheRowOptionsAndItsErrorsNameItsLines) {
+  const std::string layout = write("two.yaml", "plane_height_m: 0.6\nrobot: aubo_i5\nrow: {arms: 2, spacing_m: 1.0}\n");
+  const auto both = run_pickopt({"allocate", "--layout", layout, "--arms", "2", "--fruits", fruits_});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_THAT(both.err, HasSubstr("--layout excludes --arms"));
+  const auto bad = run_pickopt({"allocate", "--layout", write("bad.yaml", "plane_height_m: 0.6\nrobot: aubo_i5\nrow: {arms: 2, spacing_m: 0.05}\n"),
+                                "--fruits", fruits_});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:3"));
+  EXPECT_THAT(bad.err, HasSubstr("overlap"));
+  const auto row_time = run_pickopt({"allocate", "--arms", "2", "--fruits", fruits_, "--objective", "time"});
+  EXPECT_EQ(row_time.exit_code, 2);
+  EXPECT_THAT(row_time.err, HasSubstr("--objective"));
+}
+
 }  // namespace
 }  // namespace pickopt
