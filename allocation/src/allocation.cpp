@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "internal.hpp"
+#include "pickopt/core/rng.hpp"
 #include "pickopt/core/sequencing.hpp"
 
 namespace pickopt::allocation {
@@ -117,17 +118,26 @@ class BalancedFruit final : public AllocationMethod {
 }  // namespace
 
 AllocationProblem row_problem(const RowLayout& l, const std::vector<Fruit>& fruits, const std::string& source) {
-  if (l.arms < 1 || l.arms > kMaxArms)
-    throw InputError(l.arms_where, std::to_string(l.arms), "arm count out of range", fmt::format("1 to {} arms", kMaxArms));
-  if (!(l.spacing_m > 0) || !std::isfinite(l.spacing_m))
-    throw InputError(l.spacing_where, format_number(l.spacing_m), "the arms' bases would overlap", "a spacing > 0 m");
+  std::vector<Eigen::Vector2d> bases = l.bases;
+  if (bases.empty()) {
+    if (l.arms < 1 || l.arms > kMaxArms)
+      throw InputError(l.arms_where, std::to_string(l.arms), "arm count out of range", fmt::format("1 to {} arms", kMaxArms));
+    if (!(l.spacing_m > 0) || !std::isfinite(l.spacing_m))
+      throw InputError(l.spacing_where, format_number(l.spacing_m), "the arms' bases would overlap", "a spacing > 0 m");
+    for (std::size_t k = 0; k < l.arms; ++k) bases.emplace_back(static_cast<double>(k) * l.spacing_m, 0);
+  } else {
+    if (bases.size() > kMaxArms) throw InputError(l.bases_where, std::to_string(bases.size()) + " bases", "too many arms", fmt::format("1 to {} arms", kMaxArms));
+    for (std::size_t i = 0; i < bases.size(); ++i) {
+      if (!bases[i].allFinite()) throw InputError(l.bases_where, fmt::format("base {}", i + 1), "not finite", "finite coordinates in m");
+      for (std::size_t j = 0; j < i; ++j)
+        if ((bases[i] - bases[j]).norm() < 1e-3)
+          throw InputError(l.bases_where, fmt::format("bases {} and {}", j + 1, i + 1), "the arms' bases overlap", "bases at least 1 mm apart");
+    }
+  }
   if (!(l.reach_radius_m > 0) || !std::isfinite(l.reach_radius_m))
     throw InputError(l.reach_where, format_number(l.reach_radius_m), "an arm must reach something", "a reach radius > 0 m");
   AllocationProblem p;
-  for (std::size_t k = 0; k < l.arms; ++k) {
-    const Eigen::Vector2d at(static_cast<double>(k) * l.spacing_m, 0);
-    p.arms.push_back({fmt::format("arm{}", k + 1), at, at});
-  }
+  for (std::size_t k = 0; k < bases.size(); ++k) p.arms.push_back({fmt::format("arm{}", k + 1), bases[k], bases[k]});
   for (std::size_t f = 0; f < fruits.size(); ++f) {
     const Eigen::Vector3d& x = fruits[f].position_m;
     if (std::abs(x.z() - fruits.front().position_m.z()) > 1e-3)
@@ -143,6 +153,27 @@ AllocationProblem row_problem(const RowLayout& l, const std::vector<Fruit>& frui
     p.reach.push_back(mask);
   }
   return p;
+}
+
+std::vector<Fruit> generate_union_fruits(const std::vector<Eigen::Vector2d>& bases, double r, double h, std::size_t n, std::uint64_t seed) {
+  if (n == 0) throw InputError({"option", 0, "fruits"}, "0", "no fruits to generate", ">= 1");
+  if (bases.empty()) throw InputError({"option", 0, "bases"}, "none", "no arms to generate fruits around", ">= 1 base");
+  if (!(r > 0) || !std::isfinite(r)) throw InputError({"option", 0, "radius_m"}, format_number(r), "an empty disc", "> 0 m");
+  Eigen::Vector2d lo = bases.front(), hi = bases.front();
+  for (const auto& b : bases) lo = lo.cwiseMin(b), hi = hi.cwiseMax(b);
+  lo.array() -= r;
+  hi.array() += r;
+  Rng rng(seed, 0);
+  std::vector<Fruit> out;
+  while (out.size() < n) {
+    const Eigen::Vector2d q(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+    for (const auto& b : bases)
+      if ((q - b).norm() <= r) {
+        out.push_back({std::to_string(out.size() + 1), Eigen::Vector3d(q.x(), q.y(), h), 0});
+        break;
+      }
+  }
+  return out;
 }
 
 std::vector<Region> regions(const AllocationProblem& p) {

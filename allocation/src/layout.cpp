@@ -144,6 +144,13 @@ Layout parse_layout(const std::string& text, const std::string& source, const st
   } else {
     throw InputError(c.at(root, "arms"), "", "missing key", "row: {arms: M, spacing_m: S} or arms: [{name, base_m, ...}, ...]");
   }
+  check_layout(l);
+  return l;
+}
+
+void check_layout(const Layout& l) {
+  if (l.arms.empty() || l.arms.size() > kMaxArms)
+    throw InputError({l.source, 0, "arms"}, std::to_string(l.arms.size()), "arm count out of range", fmt::format("1 to {} arms", kMaxArms));
   for (std::size_t i = 0; i < l.arms.size(); ++i)
     for (std::size_t j = i + 1; j < l.arms.size(); ++j) {
       const double d = (l.arms[i].base_m - l.arms[j].base_m).norm();
@@ -152,7 +159,6 @@ Layout parse_layout(const std::string& text, const std::string& source, const st
                          fmt::format("the bases of {} and {} overlap", l.arms[i].name, l.arms[j].name),
                          fmt::format("bases at least min_base_separation_m = {} m apart", format_number(l.min_base_separation_m)));
     }
-  return l;
 }
 
 Layout read_layout(const std::string& path) {

@@ -117,6 +117,7 @@ AllocateOutcome run_allocate(const AllocateRequest& q) {
       throw InputError(q.objective_where, "time", "the idealised row (--arms) has no robots to time", "distance, or a layout file with robots (--layout)");
     o.problem = allocation::row_problem(q.row, q.fruits, q.fruits_source);
     o.reach = "disc";
+    o.reach_radius_m = q.row.reach_radius_m;
   }
   o.result = method->allocate(o.problem, q.sequencer);
   o.regions = allocation::regions(o.problem);
@@ -141,6 +142,8 @@ json allocate_json(const AllocateOutcome& o) {
              {"task_volume", fruits.size()},
              {"tour_proven_optimal", r.arms[a].proven_optimal}};
     arm["time_s"] = std::isfinite(o.arm_time_s[a]) ? json(o.arm_time_s[a]) : json(nullptr);
+    arm["base_xy_m"] = {o.problem.arms[a].base.x(), o.problem.arms[a].base.y()};
+    arm["home_xy_m"] = {o.problem.arms[a].home.x(), o.problem.arms[a].home.y()};
     arms.push_back(arm);
   }
   for (const auto& g : o.regions) reg.push_back({{"arms", arm_numbers(g.arms)}, {"fruits", g.fruits.size()}, {"rows", rows(g.fruits)}});
@@ -156,6 +159,10 @@ json allocate_json(const AllocateOutcome& o) {
            {"reach", o.reach},
            {"message", r.message},
            {"runtime_s", o.runtime_s}};
+  json xy = json::array();
+  for (const auto& f : o.problem.fruits) xy.push_back({f.x(), f.y()});
+  doc["fruit_xy_m"] = xy;  // per fruit row, for plots
+  if (o.reach == "disc") doc["reach_radius_m"] = o.reach_radius_m;
   if (!o.fits.empty()) {
     json fits = json::array();
     for (std::size_t a = 0; a < o.fits.size(); ++a)

@@ -25,66 +25,16 @@
 #include "pickopt/experiments/task.hpp"
 #include "pickopt/solvers/bounds.hpp"
 #include "pickopt/solvers/solver.hpp"
+#include "task_support.hpp"
 
 namespace pickopt::experiments {
 namespace {
 
 using nlohmann::json;
 using Type = ScenarioParam::Type;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using namespace task_support;
 constexpr double deg_to_rad(double d) { return d * M_PI / 180.0; }  // degrees only at input/output
 constexpr double rad_to_deg(double r) { return r * 180.0 / M_PI; }
-
-struct NoOptions {
-  static const OptionTable<NoOptions>& table() {
-    static const OptionTable<NoOptions> t;
-    return t;
-  }
-};
-
-ScenarioParam param(std::string key, Type type, std::string def, std::string doc) {
-  ScenarioParam p;
-  p.key = std::move(key);
-  p.type = type;
-  p.default_value = std::move(def);
-  p.doc = std::move(doc);
-  return p;
-}
-ScenarioParam real(std::string key, std::string def, double lo, bool lo_open, std::string doc, double hi = kInf) {
-  ScenarioParam p = param(std::move(key), Type::Real, std::move(def), std::move(doc));
-  p.lo = lo;
-  p.lo_open = lo_open;
-  p.hi = hi;
-  return p;
-}
-ScenarioParam integer(std::string key, std::string def, double lo, double hi, std::string doc) {
-  ScenarioParam p = param(std::move(key), Type::Integer, std::move(def), std::move(doc));
-  p.lo = lo;
-  p.hi = hi;
-  return p;
-}
-ScenarioParam when(ScenarioParam p, std::string key, std::vector<std::string> values) {
-  p.when_key = std::move(key);
-  p.when_values = std::move(values);
-  return p;
-}
-ScenarioParam only(ScenarioParam p, std::vector<std::string> sources) {
-  p.only_sources = std::move(sources);
-  return p;
-}
-ScenarioParam required(ScenarioParam p) {
-  p.required = true;
-  return p;
-}
-ScenarioParam choice(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
-  ScenarioParam p = param(std::move(key), Type::Choice, std::move(def), std::move(doc));
-  p.choices = std::move(choices);
-  return p;
-}
-
-double elapsed_s(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Settings split between a pipeline's own table and the method's.
 template <class P>
@@ -1054,6 +1004,7 @@ const TaskRegistry& tasks() {
     r.add<WorkspaceTask>();
     r.add<PlanTask>();
     r.add<MovesTask>();
+    add_allocate_task(r);
     return r;
   }();
   return registry;

@@ -37,7 +37,7 @@ json without_runtime(std::vector<json> rows) {
 TEST(Tasks, RegistryListsTheShippedTasksAndRefusesUnknownNames) {
   std::vector<std::string> names;
   for (const auto& t : tasks().list()) names.push_back(t.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace", "plan", "moves"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"sequence", "calibrate", "handeye", "workspace", "plan", "moves", "allocate"}));
   try {
     parse_descriptor("name: t\ntask: calibrat\nentries: [{method: rigid-svd}]\n", "t.yaml");
     ADD_FAILURE() << "accepted";
@@ -69,7 +69,8 @@ TEST(Tasks, EveryMethodOfEveryTaskRunsAndGivesItsHeadlineMetrics) {
       {"handeye", "problem: {synthetic: {pairs: 10}}\n"},
       {"workspace", "problem: {robot: aubo_i5}\n"},
       {"plan", "problem: {generate: {fruits: 5}}\n"},
-      {"moves", "problem: {moves: 10}\n"}};
+      {"moves", "problem: {moves: 10}\n"},
+      {"allocate", "problem: {generate: {fruits: 8}}\n"}};
   for (const auto& info : tasks().list()) {
     const auto task = tasks().create(info.name);
     for (const auto& m : task->methods()) {

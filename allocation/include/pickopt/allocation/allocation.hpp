@@ -54,16 +54,25 @@ struct AllocationProblem {
 double arm_cost(const AllocationProblem& p, std::size_t arm, std::size_t from, std::size_t to);
 
 /// Zhang's idealised row (and the `allocate --arms` contract): arms k = 0..M-1 with bases and homes at (k S, 0) on
-/// the fruits' plane, each reaching the closed disc of radius R around its base. InputError at the given options
-/// for M outside 1..kMaxArms, S <= 0 (overlapping bases) or R <= 0, and at the fruits' source for fruits whose
-/// heights differ by more than 1 mm (not on one plane).
+/// the fruits' plane, each reaching the closed disc of radius R around its base; or, with `bases` given, arms at those
+/// points instead (the same disc model; e.g. three arms on a triangle). InputError at the given options for M outside
+/// 1..kMaxArms, S <= 0 or bases closer than 1 mm (overlapping bases), R <= 0, and at the fruits' source for fruits
+/// whose heights differ by more than 1 mm (not on one plane).
 struct RowLayout {
   std::size_t arms = 2;
   double spacing_m = 1.0;
   double reach_radius_m = 0.8;
-  InputError::Where arms_where{"option", 0, "arms"}, spacing_where{"option", 0, "spacing"}, reach_where{"option", 0, "reach_radius"};
+  std::vector<Eigen::Vector2d> bases;  ///< explicit bases (m); empty: the row of `arms` at `spacing_m`
+  InputError::Where arms_where{"option", 0, "arms"}, spacing_where{"option", 0, "spacing"}, reach_where{"option", 0, "reach_radius"},
+      bases_where{"option", 0, "bases"};
 };
 AllocationProblem row_problem(const RowLayout& layout, const std::vector<Fruit>& fruits, const std::string& fruits_source);
+
+/// n fruits uniform (by area) in the union of the discs of radius_m around `bases` on the plane z = height_m (Zhang 5.3:
+/// "randomly generated points in the picking plane area of the arms"), ids "1".."n", by rejection from the bounding
+/// box with Rng(seed). InputError (option keys "fruits", "radius_m") for n = 0, no bases or radius_m <= 0.
+std::vector<Fruit> generate_union_fruits(const std::vector<Eigen::Vector2d>& bases, double radius_m, double height_m, std::size_t n,
+                                         std::uint64_t seed);
 
 /// One region: the arms that reach its fruits (bit set) and the fruits (indices), in the order of regions():
 /// first the single-arm regions by arm, then by how many arms reach them, then by the lowest arm set.

@@ -58,6 +58,9 @@ struct Layout {
 /// with the wrong joint count or outside the joint limits, a robot that cannot be loaded.
 Layout read_layout(const std::string& path);
 Layout parse_layout(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".");
+/// The checks of a layout built in code: 1..kMaxArms arms, bases at least min_base_separation_m apart (InputError at
+/// the later arm's `where`).
+void check_layout(const Layout& layout);
 
 /// The annulus fitted to one arm's IK reach on the plane: along `azimuths` rays from the base axis the reachable
 /// radii are scanned (5 mm steps, boundaries refined to 0.1 mm); inner / outer = the mean of the rays' first / last

@@ -49,6 +49,7 @@ struct AllocateOutcome {
   std::vector<double> arm_time_s;          ///< per arm: its tour's motion time + dwell (NaN without robots)
   std::vector<allocation::CircleFit> fits; ///< reach: circle only
   std::string reach;                       ///< "disc" (row), "ik", "circle"
+  double reach_radius_m = 0;               ///< disc: its radius (for plots)
   double runtime_s = 0;
 };
 
