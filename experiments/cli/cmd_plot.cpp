@@ -191,6 +191,14 @@ void add_plot_command(CLI::App& app, Output& out) {
     sub->callback([&out] { draw(ex::energy_plot(ex::read_plan_json(file), a.labels), "energy", a, out); });
   }
   {
+    auto* sub = plot->add_subcommand("allocation", "a multi-arm allocation (Zhang Fig. 13 style): reach discs, each arm's fruits and tour, unreachable fruits");
+    static std::string file;
+    static FigureArgs a;
+    sub->add_option("file", file, "output of pickopt allocate --format json")->required();
+    add_figure_options(sub, a);
+    sub->callback([&out] { draw(ex::allocation_plot(ex::read_allocation_json(file), a.labels), "allocation", a, out); });
+  }
+  {
     auto* sub = plot->add_subcommand("residuals", "residual norm of every point pair (mm) of one or more calibrations");
     static std::vector<std::string> files;
     static ex::ResidualsRequest req;

@@ -43,6 +43,7 @@ constexpr const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", 
 const char* colour(std::size_t k) { return kColours[k % std::size(kColours)]; }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A gnuplot single-quoted string: no escapes are processed inside except '' for '; control characters are shown
 // as \xNN by printable(), so a label cannot end the string or the line.
@@ -1011,6 +1012,115 @@ Plot energy_plot(const PlanAngles& plan, const PlotLabels& labels) {
                                   colour(static_cast<std::size_t>(k)), titles[k]));
   c += "plot " + join(plots, ", \\\n     ") + "\n";
   plot.commands = c;
+  return plot;
+}
+
+AllocationFigure read_allocation_json(const std::string& path) {
+  const std::string text = read_text_file(path, "allocation", "the output of pickopt allocate --format json");
+  check_nesting_depth(text, path);
+  const json j = json::parse(text, nullptr, false);
+  const std::string allowed = "the output of pickopt allocate --format json";
+  if (j.is_discarded() || !j.is_object()) throw InputError({path, 0, ""}, "", "not a JSON object", allowed);
+  auto need = [&](const json& o, const std::string& key, const std::string& at) -> const json& {
+    if (!o.is_object() || !o.contains(key)) throw InputError({path, 0, at}, "", "missing", allowed);
+    return o[key];
+  };
+  auto number = [&](const json& v, const std::string& at) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) throw InputError({path, 0, at}, printable(v.dump(), 40), "not a finite number", allowed);
+    return v.get<double>();
+  };
+  auto xy = [&](const json& v, const std::string& at) {
+    if (!v.is_array() || v.size() != 2) throw InputError({path, 0, at}, printable(v.dump(), 40), "not [x, y]", allowed);
+    return Eigen::Vector2d(number(v[0], at), number(v[1], at));
+  };
+  AllocationFigure f;
+  f.source = path;
+  f.method = need(j, "method", "method").is_string() ? j["method"].get<std::string>() : "";
+  f.makespan = number(need(j, "makespan", "makespan"), "makespan");
+  f.makespan_unit = j.contains("makespan_unit") && j["makespan_unit"].is_string() ? j["makespan_unit"].get<std::string>() : "";
+  f.makespan_unit = f.makespan_unit.substr(0, f.makespan_unit.find(' '));
+  f.proven_optimal = j.contains("proven_optimal") && j["proven_optimal"].is_boolean() && j["proven_optimal"].get<bool>();
+  f.reach = j.contains("reach") && j["reach"].is_string() ? j["reach"].get<std::string>() : "";
+  const json& points = need(j, "fruit_xy_m", "fruit_xy_m");
+  if (!points.is_array()) throw InputError({path, 0, "fruit_xy_m"}, "", "not an array", allowed);
+  for (std::size_t i = 0; i < points.size(); ++i) f.fruit_xy.push_back(xy(points[i], fmt::format("fruit_xy_m[{}]", i)));
+  auto row = [&](const json& v, const std::string& at) {
+    if (!v.is_number_integer() || v.get<long long>() < 1 || static_cast<std::size_t>(v.get<long long>()) > f.fruit_xy.size())
+      throw InputError({path, 0, at}, printable(v.dump(), 40), "not a fruit row", fmt::format("1 to {}", f.fruit_xy.size()));
+    return static_cast<std::size_t>(v.get<long long>() - 1);
+  };
+  const json& arms = need(j, "arms", "arms");
+  if (!arms.is_array() || arms.empty() || arms.size() > 32) throw InputError({path, 0, "arms"}, "", "not a list of 1 to 32 arms", allowed);
+  double radius = j.contains("reach_radius_m") && j["reach_radius_m"].is_number() ? j["reach_radius_m"].get<double>() : 0;
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    const std::string at = fmt::format("arms[{}]", a);
+    AllocationFigure::Arm arm;
+    arm.name = arms[a].contains("name") && arms[a]["name"].is_string() ? arms[a]["name"].get<std::string>() : fmt::format("arm {}", a + 1);
+    arm.base = xy(need(arms[a], "base_xy_m", at + ".base_xy_m"), at + ".base_xy_m");
+    arm.home = xy(need(arms[a], "home_xy_m", at + ".home_xy_m"), at + ".home_xy_m");
+    arm.cost = number(need(arms[a], "cost", at + ".cost"), at + ".cost");
+    const json& order = need(arms[a], "order", at + ".order");
+    if (!order.is_array()) throw InputError({path, 0, at + ".order"}, "", "not an array", allowed);
+    for (std::size_t k = 0; k < order.size(); ++k) arm.order.push_back(row(order[k], fmt::format("{}.order[{}]", at, k)));
+    arm.reach_radius_m = radius;
+    f.arms.push_back(std::move(arm));
+  }
+  if (j.contains("circle_fit") && j["circle_fit"].is_array())
+    for (std::size_t a = 0; a < std::min(j["circle_fit"].size(), f.arms.size()); ++a)
+      f.arms[a].reach_radius_m = number(need(j["circle_fit"][a], "outer_radius_m", fmt::format("circle_fit[{}].outer_radius_m", a)),
+                                        fmt::format("circle_fit[{}].outer_radius_m", a));
+  if (j.contains("unreachable") && j["unreachable"].is_array())
+    for (std::size_t k = 0; k < j["unreachable"].size(); ++k) f.unreachable.push_back(row(j["unreachable"][k], fmt::format("unreachable[{}]", k)));
+  return f;
+}
+
+Plot allocation_plot(const AllocationFigure& fig, const PlotLabels& labels) {
+  Plot plot;
+  plot.data = comment("pickopt plot allocation (" + fig.source + "): one block per arm: its closed tour x_m y_m fruit_row (home first and last, row 0); "
+                      "then the bases x_m y_m reach_radius_m; then the unreachable fruits x_m y_m fruit_row");
+  double lo_x = kInf, hi_x = -kInf, lo_y = kInf, hi_y = -kInf;
+  auto extend = [&](const Eigen::Vector2d& p, double r) {
+    lo_x = std::min(lo_x, p.x() - r), hi_x = std::max(hi_x, p.x() + r), lo_y = std::min(lo_y, p.y() - r), hi_y = std::max(hi_y, p.y() + r);
+  };
+  for (const auto& arm : fig.arms) {
+    plot.data += fmt::format("{} {} 0\n", num(arm.home.x()), num(arm.home.y()));
+    for (const auto f : arm.order) plot.data += fmt::format("{} {} {}\n", num(fig.fruit_xy[f].x()), num(fig.fruit_xy[f].y()), f + 1);
+    plot.data += fmt::format("{} {} 0\n\n\n", num(arm.home.x()), num(arm.home.y()));
+    extend(arm.base, arm.reach_radius_m);
+    extend(arm.home, 0);
+  }
+  for (const auto& arm : fig.arms) plot.data += fmt::format("{} {} {}\n", num(arm.base.x()), num(arm.base.y()), num(arm.reach_radius_m));
+  plot.data += "\n\n";
+  for (const auto f : fig.unreachable) plot.data += fmt::format("{} {} {}\n", num(fig.fruit_xy[f].x()), num(fig.fruit_xy[f].y()), f + 1);
+  if (fig.unreachable.empty()) plot.data += "NaN NaN 0\n";  // keeps the block (gnuplot skips it)
+  for (const auto& p : fig.fruit_xy) extend(p, 0);
+  const std::size_t m = fig.arms.size();
+  const double pad = 0.08 * std::max(hi_x - lo_x, hi_y - lo_y);
+  std::string c = kBaseStyle;
+  c += axis_commands(labels,
+                     fmt::format("allocation {}: makespan {:.3f} {}{}", fig.method, fig.makespan, fig.makespan_unit, fig.proven_optimal ? " (proven)" : ""),
+                     "x (m)", "y (m)");
+  c += fmt::format("set size ratio -1\nset xrange [{}:{}]\nset yrange [{}:{}]\n", num(lo_x - pad), num(hi_x + pad), num(lo_y - pad), num(hi_y + pad));
+  const double tic = nice_step(std::max(hi_x - lo_x, hi_y - lo_y) / 6);
+  c += fmt::format("set xtics {}\nset ytics {}\n", num(tic), num(tic));
+  c += "set key outside right center vertical Left reverse samplen 1.2 spacing 1.1 width -2\n";
+  std::vector<std::string> plots;
+  for (std::size_t a = 0; a < m; ++a)  // reach discs, lightly filled, first so the tours lie on top
+    if (fig.arms[a].reach_radius_m > 0)
+      plots.push_back(fmt::format("$data index {} every ::{}::{} using 1:2:3 with circles lc rgb '{}' fs transparent solid 0.07 border lc rgb '{}' notitle", m,
+                                  a, a, colour(a), colour(a)));
+  for (std::size_t a = 0; a < m; ++a) {
+    plots.push_back(fmt::format("$data index {} using 1:2 with lines lw 0.9 lc rgb '{}' title {}", a, colour(a),
+                                quote(fmt::format("{}: {} fruits, {:.2f} {}", fig.arms[a].name, fig.arms[a].order.size(), fig.arms[a].cost, fig.makespan_unit))));
+    plots.push_back(fmt::format("$data index {} every ::1 using 1:2 with points pt 7 ps 0.55 lc rgb '{}' notitle", a, colour(a)));
+  }
+  plots.push_back(fmt::format("$data index {} using 1:2 with points pt 5 ps 0.8 lc rgb '#202020' title 'base'", m));
+  if (!fig.unreachable.empty())
+    plots.push_back(fmt::format("$data index {} using 1:2 with points pt 2 ps 1.0 lw 1.5 lc rgb '#808080' title 'unreachable'", m + 1));
+  c += "plot " + join(plots, ", \\\n     ") + "\n";
+  plot.commands = c;
+  plot.width_in = 7.0;  // the page width (as routes side by side): the plane at equal scale, the key to its right
+  plot.height_in = 2.6;
   return plot;
 }
 

@@ -7,6 +7,7 @@
 // write_file_atomically, so a failed plot leaves no file. Sizes are print sizes: a figure is one paper column wide
 // (3.5 in, 8 pt text, 1 pt lines; routes side by side take the page, 7 in), each kind choosing its height
 // (Plot::height_in); PNG is rendered at 300 dpi (3.5 x 2.33 in: 1050 x 700 pixels), SVG at 96 px per inch.
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -171,6 +172,29 @@ Plot joints_plot(const PlanAngles& plan, const PlotLabels& labels);
 /// as stacked bars. Data: one row per fruit: order id approach pick dwell drop_off. InputError naming the plan and
 /// fruits[0].segments when the plan has no segment energies (a robot without inertials).
 Plot energy_plot(const PlanAngles& plan, const PlotLabels& labels);
+
+/// A multi-arm allocation as `pickopt allocate --format json` writes it (the fields a figure needs).
+struct AllocationFigure {
+  std::string source, method, makespan_unit, reach;
+  double makespan = 0;
+  bool proven_optimal = false;
+  std::vector<Eigen::Vector2d> fruit_xy;  ///< per fruit row
+  struct Arm {
+    std::string name;
+    Eigen::Vector2d base = Eigen::Vector2d::Zero(), home = Eigen::Vector2d::Zero();
+    std::vector<std::size_t> order;  ///< 0-based fruit rows in visiting order
+    double cost = 0;
+    double reach_radius_m = 0;       ///< the disc or the fitted circle; 0: not drawn (IK reach)
+  };
+  std::vector<Arm> arms;
+  std::vector<std::size_t> unreachable;
+};
+/// InputError at the file's key (missing, wrong type, a row out of range) naming what is allowed.
+AllocationFigure read_allocation_json(const std::string& path);
+/// Zhang et al. 2024 Fig. 13 style: each arm's reach disc (when known), its fruits and closed tour from its home in one
+/// colour per arm, bases as squares, unreachable fruits as grey crosses; equal axes in metres. Data: one block per
+/// arm (its tour: home, fruits, home as x y row), then the bases (x y radius), then the unreachable fruits.
+Plot allocation_plot(const AllocationFigure& figure, const PlotLabels& labels);
 
 struct ResidualsRequest {
   bool leave_one_out = true;  ///< also the leave-one-out errors (each pair predicted by a fit without it)
