@@ -273,6 +273,66 @@ ArmPlan sequence_arm(const AllocationProblem& p, std::size_t arm, const std::vec
   return plan;
 }
 
+namespace {
+
+/// One arm's stops on the plane and the times it reaches them (a closed tour: home first and last).
+struct Timeline {
+  std::vector<Eigen::Vector2d> at;
+  std::vector<double> t;
+  Eigen::Vector2d where(double time, std::size_t& k) const {  // k: the segment cursor, advanced monotonically
+    while (k + 1 < t.size() && t[k + 1] <= time) ++k;
+    if (k + 1 >= t.size()) return at.back();
+    const double span = t[k + 1] - t[k];
+    return span > 0 ? at[k] + (at[k + 1] - at[k]) * ((time - t[k]) / span) : at[k + 1];
+  }
+};
+
+Timeline timeline(const AllocationProblem& p, std::size_t arm, const ArmPlan& plan) {
+  Timeline tl;
+  tl.at.push_back(p.arms[arm].home);
+  tl.t.push_back(0);
+  std::size_t node = 0;
+  for (std::size_t k = 0; k <= plan.order.size(); ++k) {
+    const std::size_t next = k < plan.order.size() ? plan.order[k] + 1 : 0;
+    tl.t.push_back(tl.t.back() + arm_cost(p, arm, node, next));
+    tl.at.push_back(next == 0 ? p.arms[arm].home : p.fruits[next - 1]);
+    node = next;
+  }
+  return tl;
+}
+
+}  // namespace
+
+Separation closest_approach(const AllocationProblem& p, const std::vector<ArmPlan>& arms) {
+  Separation best;
+  std::vector<Timeline> tl;
+  for (std::size_t a = 0; a < arms.size(); ++a) tl.push_back(timeline(p, a, arms[a]));
+  for (std::size_t a = 0; a < arms.size(); ++a)
+    for (std::size_t b = a + 1; b < arms.size(); ++b) {
+      std::vector<double> cuts = tl[a].t;  // every instant either arm changes direction
+      cuts.insert(cuts.end(), tl[b].t.begin(), tl[b].t.end());
+      std::sort(cuts.begin(), cuts.end());
+      std::size_t ka = 0, kb = 0;
+      for (std::size_t i = 0; i < cuts.size(); ++i) {
+        const double t0 = cuts[i], t1 = i + 1 < cuts.size() ? cuts[i + 1] : t0;
+        std::size_t ka0 = ka, kb0 = kb;
+        const Eigen::Vector2d d0 = tl[a].where(t0, ka) - tl[b].where(t0, kb);
+        // both move linearly on [t0, t1]: d(t) = d0 + v (t - t0), |d|^2 least at t* = -d0.v / v.v, clamped
+        double s = 0;
+        Eigen::Vector2d v = Eigen::Vector2d::Zero();
+        if (t1 > t0) {
+          std::size_t ka1 = ka0, kb1 = kb0;
+          const Eigen::Vector2d d1 = tl[a].where(t1, ka1) - tl[b].where(t1, kb1);
+          v = (d1 - d0) / (t1 - t0);
+          if (v.squaredNorm() > 0) s = std::clamp(-d0.dot(v) / v.squaredNorm(), 0.0, t1 - t0);
+        }
+        const double dist = (d0 + v * s).norm();
+        if (dist < best.min_m) best = {dist, a, b, t0 + s};
+      }
+    }
+  return best;
+}
+
 const AllocationRegistry& allocation_methods() {
   static const AllocationRegistry r = [] {
     AllocationRegistry reg("allocation method");

@@ -121,6 +121,7 @@ AllocateOutcome run_allocate(const AllocateRequest& q) {
   }
   o.result = method->allocate(o.problem, q.sequencer);
   o.regions = allocation::regions(o.problem);
+  o.separation = allocation::closest_approach(o.problem, o.result.arms);
   for (std::size_t a = 0; a < o.result.arms.size(); ++a)
     o.arm_time_s.push_back(times.empty() ? std::numeric_limits<double>::quiet_NaN() : tour_cost(*times[a], o.result.arms[a].order));
   o.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -159,6 +160,11 @@ json allocate_json(const AllocateOutcome& o) {
            {"reach", o.reach},
            {"message", r.message},
            {"runtime_s", o.runtime_s}};
+  if (std::isfinite(o.separation.min_m))
+    doc["closest_approach"] = {{"distance_m", o.separation.min_m},
+                               {"arms", {o.separation.arm_a + 1, o.separation.arm_b + 1}},
+                               {"at", o.separation.at},
+                               {"model", "all arms start together; tool points on straight lines between stops, each move taking its cost"}};
   json xy = json::array();
   for (const auto& f : o.problem.fruits) xy.push_back({f.x(), f.y()});
   doc["fruit_xy_m"] = xy;  // per fruit row, for plots

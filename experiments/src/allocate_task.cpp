@@ -206,6 +206,7 @@ class AllocateTask final : public Task {
       hi = std::max(hi, res.arms[a].order.size());
     }
     row["volume_spread"] = hi - lo;
+    if (std::isfinite(o.separation.min_m)) row["closest_approach_m"] = o.separation.min_m;
     // the same problem by the region greedy (Zhang 4.1), the reference of the anchor
     double greedy = res.makespan;
     if (q.method != "zhang-greedy") {

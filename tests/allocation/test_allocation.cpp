@@ -220,3 +220,43 @@ TEST(Layouts, BadRowsAndFruitsOffThePlaneAreInputErrors) {
 
 }  // namespace
 }  // namespace pickopt::allocation
+
+namespace pickopt::allocation {
+namespace {
+
+AllocationProblem two_homes(std::vector<Eigen::Vector2d> fruits) {
+  AllocationProblem p;
+  p.arms = {{"a", {0, 0}, {0, 0}}, {"b", {2, 0}, {2, 0}}};
+  p.fruits = std::move(fruits);
+  for (std::size_t f = 0; f < p.fruits.size(); ++f) p.fruit_ids.push_back(std::to_string(f + 1)), p.reach.push_back(3u);
+  return p;
+}
+
+TEST(Separation, TheClosestApproachOfTwoSimultaneousToursIsExact) {
+  // a: (0,0) -> (1,0) -> home at unit speed; b: (2,0) -> (1.2,0) -> home. Worked by hand: 2 - 2t until t = 0.8, then
+  // 0.4 while both move right, then 2t - 1.6: the closest approach is 0.4 m, first at t = 0.8.
+  const auto p = two_homes({{1, 0}, {1.2, 0}});
+  ArmPlan a, b;
+  a.order = {0};
+  b.order = {1};
+  const Separation s = closest_approach(p, {a, b});
+  EXPECT_NEAR(s.min_m, 0.4, 1e-12);
+  EXPECT_EQ(s.arm_a, 0u);
+  EXPECT_EQ(s.arm_b, 1u);
+  EXPECT_GE(s.at, 0.8 - 1e-12);
+  EXPECT_LE(s.at, 1.0 + 1e-12);
+  // a to (1, 0.5), b to (1, -0.5) at the same pace: d(u) = (2u - 2, u) for u = t / |(1, 0.5)|, |d|^2 = 5u^2 - 8u + 4,
+  // least at u = 0.8 (before they arrive 1 m apart): sqrt(0.8)
+  const auto q = two_homes({{1, 0.5}, {1, -0.5}});
+  a.order = {0};
+  b.order = {1};
+  EXPECT_NEAR(closest_approach(q, {a, b}).min_m, std::sqrt(0.8), 1e-12);
+  // one arm idle at its home: the other's nearest point to that home
+  ArmPlan idle;
+  const auto r = two_homes({{1.5, 0.3}});
+  a.order = {0};
+  EXPECT_NEAR(closest_approach(r, {a, idle}).min_m, std::hypot(0.5, 0.3), 1e-12);
+}
+
+}  // namespace
+}  // namespace pickopt::allocation

@@ -17,6 +17,7 @@
 // makespan share regions fruit by fruit, with no separation model yet.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -120,6 +121,18 @@ class AllocationMethod {
   virtual ~AllocationMethod() = default;
   virtual AllocationResult allocate(const AllocationProblem& p, const Sequencer& s) const = 0;
 };
+
+/// The separation model for arms that share a region fruit by fruit: every arm starts its tour at t = 0; its tool point
+/// moves on straight lines on the plane between its stops (home, fruits, home), each move taking its cost (distance:
+/// unit speed, m as s; time objective: the move's seconds, its dwell included), and stays at the home when done.
+/// Returns the closest approach of two arms' tool points over all time (exact: on every interval where both move
+/// linearly the squared distance is a quadratic), and which pair; +inf with fewer than two arms.
+struct Separation {
+  double min_m = std::numeric_limits<double>::infinity();
+  std::size_t arm_a = 0, arm_b = 0;
+  double at = 0;  ///< when (in the cost unit)
+};
+Separation closest_approach(const AllocationProblem& p, const std::vector<ArmPlan>& arms);
 
 using AllocationRegistry = Registry<std::unique_ptr<AllocationMethod>>;
 /// zhang-greedy, balanced-fruit, makespan.

@@ -50,6 +50,7 @@ struct AllocateOutcome {
   std::vector<allocation::CircleFit> fits; ///< reach: circle only
   std::string reach;                       ///< "disc" (row), "ik", "circle"
   double reach_radius_m = 0;               ///< disc: its radius (for plots)
+  allocation::Separation separation;       ///< the arms' closest approach working simultaneously (closest_approach)
   double runtime_s = 0;
 };
 
