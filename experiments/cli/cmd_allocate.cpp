@@ -28,8 +28,20 @@ void add_allocate_command(CLI::App& app, Output& out) {
                                   "idealised row: arms with bases and homes at (k S, 0) on the fruits' plane (Zhang: 2, 3, 4, 6)");
   auto* spacing = add_real_option(sub, "--spacing", q.row.spacing_m, -1e6, 1e6, "idealised row: distance between neighbouring bases, m (Zhang: 1)");
   auto* radius = add_real_option(sub, "--reach-radius", q.row.reach_radius_m, -1e6, 1e6, "idealised row: each arm reaches the disc of this radius, m (Zhang: 0.8)");
-  for (auto* o : {arms, spacing, radius}) o->excludes(layout);
-  sub->add_option("--fruits", fruits_path, "fruit CSV id,x,y,z in metres, all on one plane (the layout's plane_height_m)")->required();
+  static std::string bases_text;
+  auto* bases = sub->add_option("--bases", bases_text, "idealised disc reach at these bases instead of a row: x,y;x,y;... in m (e.g. three arms on a triangle)");
+  for (auto* o : {arms, spacing, radius, bases}) o->excludes(layout);
+  bases->excludes(arms);
+  bases->excludes(spacing);
+  static std::size_t generate = 0;
+  static std::uint64_t generate_seed = 2024;
+  static double generate_radius = 0.8;
+  auto* fruits = sub->add_option("--fruits", fruits_path, "fruit CSV id,x,y,z in metres, all on one plane (the layout's plane_height_m)");
+  auto* gen = add_integer_option(sub, "--generate", generate, std::size_t{1}, std::size_t{100000},
+                                 "instead of --fruits: this many fruits uniform in the union of the arms' discs (Zhang 5.3), on the layout's plane (row: z = 0.6 m)");
+  add_seed_option(sub, "--generate-seed", generate_seed, "seed of --generate's fruit positions");
+  add_positive_real_option(sub, "--generate-radius", generate_radius, "radius of each arm's disc for --generate, m (Zhang: 0.8)");
+  fruits->excludes(gen);
   sub->add_option("--method", q.method, "allocation method: " + allocation::allocation_methods().names())->capture_default_str();
   std::string options;
   for (const auto& m : allocation::allocation_methods().list())
@@ -52,9 +64,28 @@ void add_allocate_command(CLI::App& app, Output& out) {
     if (profile == "trapezoid") q.motion.profile = energy::MotionProfile::Trapezoid;
     else if (profile == "s-curve") q.motion.profile = energy::MotionProfile::SCurve;
     else throw InputError(option_where("--profile"), profile, "unknown motion profile" + did_you_mean(profile, {"trapezoid", "s-curve"}), "trapezoid, s-curve");
+    if (fruits_path.empty() && generate == 0)
+      throw InputError(option_where("--fruits"), "", "no fruits", "--fruits FILE.csv, or --generate N (fruits in the arms' discs)");
     if (!layout_path.empty()) q.layout = allocation::read_layout(layout_path);
-    q.fruits = read_fruits_csv(fruits_path);
-    q.fruits_source = fruits_path;
+    if (!bases_text.empty()) {
+      q.row.bases = experiments::parse_bases(bases_text, option_where("--bases"));
+      q.row.bases_where = option_where("--bases");
+    }
+    if (generate > 0) {
+      std::vector<Eigen::Vector2d> disc_bases = q.row.bases;
+      if (q.layout) {
+        for (const auto& a : q.layout->arms) disc_bases.push_back(a.base_m.head<2>());
+      } else if (disc_bases.empty()) {
+        if (q.row.arms < 1 || q.row.arms > allocation::kMaxArms)
+          throw InputError(option_where("--arms"), std::to_string(q.row.arms), "arm count out of range", fmt::format("1 to {} arms", allocation::kMaxArms));
+        for (std::size_t k = 0; k < q.row.arms; ++k) disc_bases.emplace_back(static_cast<double>(k) * q.row.spacing_m, 0);
+      }
+      q.fruits = allocation::generate_union_fruits(disc_bases, generate_radius, q.layout ? q.layout->plane_height_m : 0.6, generate, generate_seed);
+      q.fruits_source = "--generate";
+    } else {
+      q.fruits = read_fruits_csv(fruits_path);
+      q.fruits_source = fruits_path;
+    }
     const experiments::AllocateOutcome o = experiments::run_allocate(q);
     if (format == Format::Json) {
       out.json(experiments::allocate_json(o));

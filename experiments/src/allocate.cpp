@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pickopt/core/ik.hpp"
+#include "pickopt/core/text_io.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -90,6 +91,18 @@ std::vector<std::shared_ptr<const CostModel>> allocation_time_costs(const alloca
     }
     out.push_back(std::make_shared<const ArmTimes>(n, std::move(m)));
   }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> parse_bases(const std::string& text, const InputError::Where& where) {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& cell : split_trimmed(text, ';')) {
+    const auto xy = split_trimmed(cell, ',');
+    if (xy.size() != 2) throw InputError(where, cell, "expected x,y", "bases as x,y;x,y;... in metres");
+    out.emplace_back(parse_real(xy[0], where, -1e3, 1e3), parse_real(xy[1], where, -1e3, 1e3));
+  }
+  if (out.empty() || out.size() > allocation::kMaxArms)
+    throw InputError(where, text, "no bases or too many", fmt::format("1 to {} bases x,y;x,y;... in metres", allocation::kMaxArms));
   return out;
 }
 

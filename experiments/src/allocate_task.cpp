@@ -24,18 +24,6 @@ struct AllocatePrepared final : Prepared {
   AllocateRequest request;
 };
 
-/// "x,y;x,y;..." in metres.
-std::vector<Eigen::Vector2d> parse_bases(const std::string& text, const InputError::Where& where) {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& cell : split_trimmed(text, ';')) {
-    const auto xy = split_trimmed(cell, ',');
-    if (xy.size() != 2) throw InputError(where, cell, "expected x,y", "bases as x,y;x,y;... in metres");
-    out.emplace_back(parse_real(xy[0], where, -1e3, 1e3), parse_real(xy[1], where, -1e3, 1e3));
-  }
-  if (out.empty()) throw InputError(where, text, "no bases", "x,y;x,y;... in metres");
-  return out;
-}
-
 /// "R1+R3" for an arm set.
 std::string arm_set_name(std::uint32_t mask) {
   std::string s;

@@ -98,6 +98,22 @@ TEST_F(CliAllocate, ALayoutFileWithTheTimeObjectiveTimesEveryArmAndKeepsTheContr
   EXPECT_EQ(json::parse(circle.out)["circle_fit"].size(), 2u);
 }
 
+TEST_F(CliAllocate, GeneratedFruitsLieInTheArmsDiscsAndFollowTheirSeed) {
+  auto run = [](const char* seed) {
+    const auto r = run_pickopt({"allocate", "--arms", "3", "--generate", "25", "--generate-seed", seed, "--method", "zhang-greedy", "--format", "json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json::object();
+  };
+  const json a = run("3"), b = run("3"), c = run("4");
+  EXPECT_TRUE(a["unreachable"].empty());  // inside the union of the discs: every fruit reached
+  EXPECT_EQ(a["fruit_xy_m"].size(), 25u);
+  EXPECT_EQ(a["fruit_xy_m"], b["fruit_xy_m"]);
+  EXPECT_NE(a["fruit_xy_m"], c["fruit_xy_m"]);
+  const auto none = run_pickopt({"allocate", "--arms", "2"});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("--generate N"));
+}
+
 TEST_F(CliAllocate, ALayoutExcludesTheRowOptionsAndItsErrorsNameItsLines) {
   const std::string layout = write("two.yaml", "plane_height_m: 0.6\nrobot: aubo_i5\nrow: {arms: 2, spacing_m: 1.0}\n");
   const auto both = run_pickopt({"allocate", "--layout", layout, "--arms", "2", "--fruits", fruits_});
