@@ -281,6 +281,34 @@ if(FIGURES)
                --out ${OUT}/figures/ma2023_energy_per_move.png --data-out ${OUT}/figures/ma2023_energy_per_move.dat)
 endif()
 
+# ---- multiple arms (issue 12): Zhang Tables 7-9, an allocation in the style of Fig. 13 ------------------------------
+foreach(t 7 8)
+  if(SIZE STREQUAL "ci")
+    set(desc ${PAPER_DIR}/ci/zhang2024_table${t}.yaml)
+  else()
+    set(desc embedded:zhang2024_table${t})
+  endif()
+  run_experiment(zhang2024_table${t} ${desc})
+endforeach()
+pickopt_step("Zhang Table 7 (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_table7.tex
+             ARGS report ${OUT}/runs/zhang2024_table7 --group-by entry,problem.generate.fruits
+             --metrics region.R1,region.R2,region.R1+R2,volume.R1,volume.R2,volume_spread,makespan,reduction_vs_greedy_pct,proven --format latex)
+pickopt_step("Zhang Table 8 (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_table8.tex
+             ARGS report ${OUT}/runs/zhang2024_table8 --group-by entry,problem.bases_m,problem.generate.fruits
+             --metrics shared_fruits,region.R1+R2+R3,volume_spread,makespan,reduction_vs_greedy_pct,proven --format latex)
+run_experiment(zhang2024_table9 embedded:zhang2024_table9)
+pickopt_step("Zhang Table 9 (LaTeX)" OUTPUT_FILE ${OUT}/tables/zhang2024_table9.tex
+             ARGS report ${OUT}/runs/zhang2024_table9 --group-by entry,problem.generate.fruits
+             --metrics time_s.R1,time_s.R2,makespan,proven --format latex)
+foreach(m zhang-greedy makespan)
+  pickopt_step("three arms, ${m} (JSON)" OUTPUT_FILE ${OUT}/data/allocation_triangle_${m}.json
+               ARGS allocate --bases "0,0 1,0 0.5,0.8660254" --generate 40 --generate-seed 1 --method ${m} --format json)
+  if(FIGURES)
+    pickopt_step("three arms, ${m} (figure)" ARGS plot allocation ${OUT}/data/allocation_triangle_${m}.json
+                 --out ${OUT}/figures/allocation_triangle_${m}.png --data-out ${OUT}/figures/allocation_triangle_${m}.dat)
+  endif()
+endforeach()
+
 # ---- energy predictors against the dynamics model (issue 11): Ma's proxy and the motion time, AUBO-i5 moves ------
 run_experiment(energy_proxy_vs_dynamics embedded:energy_proxy_vs_dynamics)
 pickopt_step("energy proxy vs dynamics (LaTeX)" OUTPUT_FILE ${OUT}/tables/energy_proxy_vs_dynamics.tex

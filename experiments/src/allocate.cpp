@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -96,7 +97,10 @@ std::vector<std::shared_ptr<const CostModel>> allocation_time_costs(const alloca
 
 std::vector<Eigen::Vector2d> parse_bases(const std::string& text, const InputError::Where& where) {
   std::vector<Eigen::Vector2d> out;
-  for (const auto& cell : split_trimmed(text, ';')) {
+  std::string list = text;  // bases are separated by ';' or white space
+  std::replace_if(list.begin(), list.end(), [](char c) { return c == ' ' || c == '\t'; }, ';');
+  for (const auto& cell : split_trimmed(list, ';')) {
+    if (cell.empty()) continue;
     const auto xy = split_trimmed(cell, ',');
     if (xy.size() != 2) throw InputError(where, cell, "expected x,y", "bases as x,y;x,y;... in metres");
     out.emplace_back(parse_real(xy[0], where, -1e3, 1e3), parse_real(xy[1], where, -1e3, 1e3));

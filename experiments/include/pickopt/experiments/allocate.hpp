@@ -54,7 +54,7 @@ struct AllocateOutcome {
   double runtime_s = 0;
 };
 
-/// Bases "x,y;x,y;..." in metres (the task's bases_m, allocate --bases); InputError at `where`.
+/// Bases "x,y;x,y;..." (or separated by spaces) in metres (the task's bases_m, allocate --bases); InputError at `where`.
 std::vector<Eigen::Vector2d> parse_bases(const std::string& text, const InputError::Where& where);
 
 /// InputError at the request's wheres (unknown method, a time objective without robots, ...).
