@@ -29,7 +29,9 @@ set(pickopt_fuzz_readers
   plan_json=pickopt::experiments
   wear_ledger=pickopt::energy
   measured_runs=pickopt::energy
-  descriptor=pickopt::experiments)
+  descriptor=pickopt::experiments
+  layout=pickopt::allocation
+  allocation_json=pickopt::experiments)
 
 add_custom_target(fuzzers)
 foreach(entry ${pickopt_fuzz_readers})

@@ -38,8 +38,8 @@ case $build in /*) ;; *) build=$PWD/$build ;; esac
 max_len_of() {
   case $1 in
     moveit_json | urdf) echo 65536 ;;
-    camodocal_yaml | robot_yaml | descriptor | plan_json | wear_ledger) echo 16384 ;;
-    tsplib | intrinsics_yaml | transform_yaml | pick_scene) echo 8192 ;;
+    camodocal_yaml | robot_yaml | descriptor | plan_json | wear_ledger | allocation_json) echo 16384 ;;
+    tsplib | intrinsics_yaml | transform_yaml | pick_scene | layout) echo 8192 ;;
     *) echo 4096 ;;
   esac
 }

@@ -72,7 +72,10 @@ Eigen::Isometry3d LayoutArm::world_to_base() const {
   return t.inverse();
 }
 
-Layout parse_layout(const std::string& text, const std::string& source, const std::string& base_dir) {
+Layout parse_layout(const std::string& text, const std::string& source, const std::string& base_dir, const RobotLoader& robots) {
+  const auto robot_named = [&](const std::string& name, const InputError::Where& where) {
+    return robots ? robots(name, where) : layout_robot(name, base_dir, where);
+  };
   const YAML::Node root = load_yaml(text, source);
   const YamlReader c{source};
   c.only(root, {"plane_height_m", "robot", "home_deg", "approach", "pre_pick_offset_m", "reach", "dwell_s", "min_base_separation_m", "row", "arms"}, "");
@@ -96,9 +99,9 @@ Layout parse_layout(const std::string& text, const std::string& source, const st
     else throw InputError(c.at(r, "reach"), t, "unknown reach model" + did_you_mean(t, {"ik", "circle"}), "ik, circle");
   }
   const auto default_robot = [&](const YAML::Node& arm, const std::string& path) {
-    if (arm && arm["robot"]) return layout_robot(c.text(arm["robot"], path + ".robot"), base_dir, c.at(arm["robot"], path + ".robot"));
+    if (arm && arm["robot"]) return robot_named(c.text(arm["robot"], path + ".robot"), c.at(arm["robot"], path + ".robot"));
     if (!root["robot"]) throw InputError(c.at(arm ? arm : root, path.empty() ? "robot" : path + ".robot"), "", "missing key", "a shipped robot name or a robot file (here or at the top)");
-    return layout_robot(c.text(root["robot"], "robot"), base_dir, c.at(root["robot"], "robot"));
+    return robot_named(c.text(root["robot"], "robot"), c.at(root["robot"], "robot"));
   };
   const auto home = [&](const YAML::Node& arm, const std::string& path, const RobotModel& robot) {
     if (arm && arm["home_deg"]) return home_of(c, arm["home_deg"], path + ".home_deg", robot);

@@ -20,6 +20,7 @@
 // Fruits are given in the world frame. An arm's home on the plane (the distance objective's tour end points) is its
 // home configuration's tool position projected onto the plane.
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,11 @@ struct Layout {
 /// Read / parse a layout (format above). Every problem an InputError at file:line: key with what is allowed:
 /// unknown keys, no arms or both `row` and `arms`, bases closer than min_base_separation_m (naming both arms), a home
 /// with the wrong joint count or outside the joint limits, a robot that cannot be loaded.
+/// `robots`, when given, loads every robot the layout names (the fuzz target's in-memory loader); else shipped names
+/// and robot files relative to base_dir.
+using RobotLoader = std::function<RobotModel(const std::string& name_or_path, const InputError::Where& where)>;
 Layout read_layout(const std::string& path);
-Layout parse_layout(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".");
+Layout parse_layout(const std::string& yaml_text, const std::string& source, const std::string& base_dir = ".", const RobotLoader& robots = {});
 /// The checks of a layout built in code: 1..kMaxArms arms, bases at least min_base_separation_m apart (InputError at
 /// the later arm's `where`).
 void check_layout(const Layout& layout);
