@@ -1,7 +1,7 @@
 // Issue 12, multi-arm allocation (allocation/allocation.hpp): regions of a row of arms against their analytic
 // construction, Zhang's greedy against hand-worked allocations written from the paper's rule (4.1), the balanced
-// allocation's least largest volume against brute force, makespan against brute force over every allocation and
-// never worse than the greedy, every fruit allocated once or reported unreachable, and bad layouts.
+// allocation's least largest volume against brute force, every fruit allocated once or reported unreachable, and
+// bad layouts. The makespan method's tests are in test_makespan.cpp.
 #include <gmock/gmock.h>
 
 #include <algorithm>
@@ -52,43 +52,6 @@ void expect_partition(const AllocationProblem& p, const std::vector<std::vector<
       EXPECT_TRUE(p.reach[f] >> a & 1u) << "fruit " << f << " to arm " << a << " which does not reach it";
     }
   for (std::size_t f = 0; f < p.fruits.size(); ++f) EXPECT_EQ(seen[f], p.reach[f] ? 1 : 0) << "fruit " << f;
-}
-
-/// The least makespan over every allocation, each arm's tour by brute force over its orders.
-double brute_makespan(const AllocationProblem& p) {
-  auto tour = [&](std::size_t a, std::vector<std::size_t> s) {
-    std::sort(s.begin(), s.end());
-    double best = std::numeric_limits<double>::infinity();
-    do {
-      Eigen::Vector2d at = p.arms[a].home;
-      double l = 0;
-      for (const auto f : s) l += (p.fruits[f] - at).norm(), at = p.fruits[f];
-      best = std::min(best, l + (p.arms[a].home - at).norm());
-    } while (std::next_permutation(s.begin(), s.end()));
-    return best;
-  };
-  std::vector<std::size_t> reachable;
-  for (std::size_t f = 0; f < p.fruits.size(); ++f)
-    if (p.reach[f]) reachable.push_back(f);
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<std::size_t> choice(reachable.size(), 0);
-  while (true) {
-    std::vector<std::vector<std::size_t>> sets(p.arms.size());
-    bool ok = true;
-    for (std::size_t k = 0; k < reachable.size() && ok; ++k) {
-      ok = p.reach[reachable[k]] >> choice[k] & 1u;
-      sets[choice[k]].push_back(reachable[k]);
-    }
-    if (ok) {
-      double m = 0;
-      for (std::size_t a = 0; a < sets.size(); ++a) m = std::max(m, tour(a, sets[a]));
-      best = std::min(best, m);
-    }
-    std::size_t k = 0;
-    while (k < choice.size() && ++choice[k] == p.arms.size()) choice[k++] = 0;
-    if (k == choice.size()) break;
-  }
-  return best;
 }
 
 TEST(Regions, TwoAndThreeArmsInARowMatchTheDiscConstruction) {
@@ -158,38 +121,6 @@ TEST(BalancedFruit, ItsLargestVolumeIsTheLeastOverEveryAllocation) {
     for (const auto& s : zhang_greedy_sets(p)) greedy = std::max(greedy, s.size());
     EXPECT_LE(largest, greedy);
   }
-}
-
-TEST(Makespan, EqualsBruteForceWithAProofAndIsNeverWorseThanTheGreedy) {
-  const Sequencer s;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const std::size_t arms = seed % 3 == 0 ? 3 : 2;
-    const auto p = row(arms, random_fruits(7, arms, seed));
-    const AllocationResult r = allocation_methods().create("makespan")->allocate(p, s);
-    EXPECT_TRUE(r.proven_optimal) << r.message;
-    EXPECT_NEAR(r.makespan, brute_makespan(p), 1e-9) << "seed " << seed;
-    const AllocationResult g = allocation_methods().create("zhang-greedy")->allocate(p, s);
-    EXPECT_LE(r.makespan, g.makespan + 1e-12);
-    std::vector<std::vector<std::size_t>> sets;
-    for (const auto& a : r.arms) sets.push_back(a.order);
-    expect_partition(p, sets);
-    for (std::size_t a = 0; a < r.arms.size(); ++a) {  // each arm's length is its order's closed tour
-      Eigen::Vector2d at = p.arms[a].home;
-      double l = 0;
-      for (const auto f : r.arms[a].order) l += (p.fruits[f] - at).norm(), at = p.fruits[f];
-      EXPECT_NEAR(r.arms[a].length_m, l + (p.arms[a].home - at).norm(), 1e-9);
-    }
-  }
-}
-
-TEST(Makespan, BeyondItsLimitsItIsTheBetterGreedyAndSaysItIsNotProven) {
-  const auto p = row(2, random_fruits(40, 2, 3));
-  Settings tight;
-  tight.push_back({"max_shared", "2", {"test", 0, "max_shared"}});
-  const AllocationResult r = allocation_methods().create("makespan", tight)->allocate(p, Sequencer{});
-  EXPECT_FALSE(r.proven_optimal);
-  EXPECT_THAT(r.message, HasSubstr("not proven"));
-  EXPECT_LE(r.makespan, allocation_methods().create("zhang-greedy")->allocate(p, Sequencer{}).makespan + 1e-12);
 }
 
 TEST(Layouts, BadRowsAndFruitsOffThePlaneAreInputErrors) {

@@ -9,14 +9,16 @@
 //   balanced-fruit  single fruits of shared regions (not whole regions), minimising the largest task volume (exact:
 //                   max-flow with a capacity per arm, the least capacity that lets every reachable fruit through)
 //   makespan        allocation and sequencing together, minimising the system time (the longest arm's optimal tour):
-//                   branch and bound over the shared fruits with optimal per-arm tours as bounds (proven optimal
-//                   within its limits; beyond them the best greedy allocation, not proven)
+//                   a local-search incumbent, then branch and bound over the shared fruits with 1-tree and exact
+//                   (bnb) per-arm tour bounds (proven optimal within its limits; beyond them or on its time limit
+//                   the best found, not proven, with lower_bound and gap)
 // Each arm's tour is closed: from its home through its fruits and back (Zhang 5.4: the arm starts from its initial
 // pose). Task volume = number of fruits (Zhang Tables 7-8). Costs: straight-line distance on the plane (m).
 // The collision rule of the paper holds for zhang-greedy (a shared region is worked by one arm); balanced-fruit and
 // makespan share regions fruit by fruit, with no separation model yet.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,6 +91,12 @@ struct AllocationResult {
   std::vector<std::size_t> unreachable;
   double makespan = 0;              ///< the costliest arm tour, in the problem's cost_unit
   bool proven_optimal = false;      ///< the makespan is a proven optimum over every allocation (method makespan)
+  /// Method makespan: a proven lower bound on the least makespan over every allocation (= makespan when proven,
+  /// else the least bound of the search's open nodes); 0 for the other methods.
+  double lower_bound = 0;
+  /// Method makespan: (makespan - lower_bound) / lower_bound (core/gap.hpp), 0 when proven; NaN for the other
+  /// methods or without a bound above 0.
+  double gap = std::numeric_limits<double>::quiet_NaN();
   std::string message;
 };
 
