@@ -58,6 +58,8 @@ struct MakespanOptions {
   std::size_t max_shared = 48;        ///< largest number of shared fruits searched exactly
   std::size_t max_arm_fruits = 100;   ///< largest number of fruits one arm reaches for the exact search
   double max_time_s = 10;             ///< the search stops here (best found, not proven, with its gap)
+  std::string sharing = "region";     ///< region: Zhang's collision rule (a shared region whole to one arm); fruit
+  double min_separation_m = 0;        ///< > 0: only allocations whose tours keep the arms this far apart (closest_approach)
   static const OptionTable<MakespanOptions>& table() {
     static const OptionTable<MakespanOptions> t = [] {
       OptionTable<MakespanOptions> o;
@@ -67,6 +69,12 @@ struct MakespanOptions {
                 "largest number of fruits one arm reaches for the exact search (exact tours by bnb; beyond: the heuristic allocation and its gap)");
       o.real("max_time_s", &MakespanOptions::max_time_s, o.open(0), o.closed(1e6),
              "time limit, s (then: the best found, not proven, and its gap to the lower bound)");
+      o.choice("sharing", &MakespanOptions::sharing, {"region", "fruit"},
+               "region: Zhang's collision rule, every shared region worked whole by one arm (the optimal choice of arm per region); "
+               "fruit: shared regions split fruit by fruit");
+      o.real("min_separation_m", &MakespanOptions::min_separation_m, o.closed(0), o.closed(100),
+             "> 0: only allocations whose optimal tours, worked simultaneously, keep every two arms' tool points this far apart "
+             "(closest_approach: straight moves paced by the cost model); 0: no check");
       return o;
     }();
     return t;
@@ -422,15 +430,30 @@ class MakespanSearch {
     // the root bound: every arm keeps the fruits only it reaches
     double root = 0;
     for (std::size_t a = 0; a < p_.arms.size(); ++a) root = std::max(root, tours_.bound(a, 0, kInf, 0, false, remaining_));
-    incumbent_phase(exact_scale);
     bool finished = false;
-    if (exact_scale && !out_of_time()) {
-      start_tree();
-      descend(root);
-      finished = !stopped_;
+    if (opt_.sharing == "region") {
+      regions_ = shared_regions();
+      if (shared_.size() <= kMaskBits) {
+        offer_exact(from_sets(zhang_greedy_sets(p_)));  // the paper's allocation with optimal tours: the incumbent
+        start_tree();
+        descend_regions(0);
+        finished = !stopped_;
+      }
+      if (!finished) open_bound_ = root;
     } else {
-      open_bound_ = shared_.size() <= kMaskBits && !best_arm_of_.empty() ? root_bound(root) : root;
+      incumbent_phase(exact_scale);
+      if (exact_scale && !out_of_time()) {
+        start_tree();
+        descend(root);
+        finished = !stopped_;
+      } else {
+        open_bound_ = shared_.size() <= kMaskBits && !best_arm_of_.empty() ? root_bound(root) : root;
+      }
     }
+    if (best_arm_of_.empty() && opt_.min_separation_m > 0 && finished)
+      throw InfeasibleError(fmt::format("makespan: no allocation of the {} shared fruits keeps every two arms min_separation_m = {} m apart "
+                                        "(closest_approach of each allocation's optimal tours)",
+                                        shared_.size(), format_number(opt_.min_separation_m)));
     AllocationResult r = result(method, exact_scale, finished);
     // finished: no allocation is below best_ (1 - 1e-9); else the least bound of the nodes left open
     const double lb = finished ? std::min(r.makespan, best_) : std::min(r.makespan, std::max(root, open_bound_));
@@ -449,6 +472,8 @@ class MakespanSearch {
       r.message = fmt::format("{} shared fruits (max_shared {}), an arm reaching {} fruits (max_arm_fruits {}): beyond the exact search; "
                               "the best heuristic allocation, not proven, {}; {}",
                               shared_.size(), opt_.max_shared, largest_reach(), opt_.max_arm_fruits, gap_text, work);
+    else if (r.proven_optimal && opt_.sharing == "region")
+      r.message = fmt::format("proven optimal under the collision rule (each of {} shared regions whole to one arm), {}", regions_.size(), work);
     else if (r.proven_optimal)
       r.message = fmt::format("proven optimal: branch and bound over {} shared fruits, {}", shared_.size(), work);
     else
@@ -562,7 +587,68 @@ class MakespanSearch {
   void offer_exact(const Alloc& x) {
     double ms = 0;
     for (std::size_t a = 0; a < p_.arms.size(); ++a) ms = std::max(ms, tours_.exact(a, x.mask[a], remaining_).ub);
-    if (ms < best_) best_ = ms, best_arm_of_ = x.arm_of;
+    if (ms < best_ && separated(x.mask)) best_ = ms, best_arm_of_ = x.arm_of;
+  }
+  /// min_separation_m holds for these sets' current tours (always, when 0).
+  bool separated(const std::vector<Mask>& masks) {
+    if (opt_.min_separation_m <= 0) return true;
+    std::vector<ArmPlan> plans;
+    for (std::size_t a = 0; a < p_.arms.size(); ++a) plans.push_back(plan(a, tours_.entry(a, masks[a]).tour, false));
+    return closest_approach(p_, plans).min_m >= opt_.min_separation_m;
+  }
+
+  // ---- the collision rule (sharing: region) -------------------------------------------------------------------------
+  struct SharedRegion {
+    std::vector<std::size_t> arms;
+    std::vector<std::size_t> members;  ///< shared indices
+  };
+  /// The shared regions in Zhang's order (fewest reaching arms first, then by arm set).
+  std::vector<SharedRegion> shared_regions() const {
+    std::map<std::pair<int, std::uint32_t>, SharedRegion> by;
+    for (std::size_t k = 0; k < shared_.size(); ++k) {
+      SharedRegion& g = by[{arm_count(p_.reach[shared_[k]]), p_.reach[shared_[k]]}];
+      g.arms = arms_of_[k];
+      g.members.push_back(k);
+    }
+    std::vector<SharedRegion> out;
+    for (auto& [key, g] : by) out.push_back(std::move(g));
+    return out;
+  }
+  /// Depth-first over the shared regions, each whole to one of its arms (cheapest bound first); bounds as descend's.
+  void descend_regions(std::size_t j) {
+    ++nodes_;
+    if (stopped_ || out_of_time()) {
+      stopped_ = true;
+      return;
+    }
+    double nb = 0;
+    for (std::size_t a = 0; a < p_.arms.size(); ++a) nb = std::max(nb, arm_bound(a));  // every completion keeps S_a
+    if (nb >= threshold()) return;
+    if (j == regions_.size()) {
+      double ms = 0;
+      for (std::size_t a = 0; a < p_.arms.size(); ++a) {
+        const TourEntry& x = tours_.exact(a, mask_[a], remaining_);
+        if (!x.exact) {
+          stopped_ = true;
+          return;
+        }
+        ms = std::max(ms, x.ub);
+      }
+      if (ms < threshold() && separated(mask_)) best_ = ms, best_arm_of_ = assign_;
+      return;
+    }
+    Mask group = 0;
+    for (const auto k : regions_[j].members) group |= bit(k);
+    std::vector<std::pair<double, std::size_t>> kids;
+    for (const auto a : regions_[j].arms)
+      kids.emplace_back(tours_.bound(a, mask_[a] | group, threshold(), mask_[a], true, remaining_), a);
+    std::sort(kids.begin(), kids.end());
+    for (const auto& [b, a] : kids) {
+      if (b >= threshold()) continue;
+      for (const auto k : regions_[j].members) set(k, a);
+      descend_regions(j + 1);
+      for (const auto k : regions_[j].members) unset(k);
+    }
   }
   void incumbent_phase(bool exact_scale) {
     if (shared_.size() > kMaskBits) return;  // the result falls back to the greedy allocations (result())
@@ -684,7 +770,7 @@ class MakespanSearch {
     if (pick == shared_.size()) {  // every shared fruit placed, every arm's tour exact
       double ms = 0;
       for (std::size_t a = 0; a < p_.arms.size(); ++a) ms = std::max(ms, tours_.entry(a, mask_[a]).ub);
-      if (ms < best_) best_ = ms, best_arm_of_ = assign_;
+      if (ms < best_ && separated(mask_)) best_ = ms, best_arm_of_ = assign_;
       return;
     }
     for (const auto& [b, a] : pick_children) {
@@ -720,6 +806,7 @@ class MakespanSearch {
     r.unreachable = unreachable(p_);
     if (best_arm_of_.empty() && !shared_.empty()) {  // beyond 64 shared fruits: the better greedy, sequenced
       r = sequenced(p_, zhang_greedy_sets(p_), seq_, method);
+      if (opt_.sharing == "region") return r;  // balanced-fruit splits regions
       const AllocationResult b = sequenced(p_, balanced_fruit_sets(p_), seq_, method);
       if (b.makespan < r.makespan) r = b;
       return r;
@@ -755,6 +842,7 @@ class MakespanSearch {
   std::vector<std::size_t> open_;  ///< per arm: unassigned shared fruits it reaches
   std::size_t nodes_ = 0;
   bool stopped_ = false;
+  std::vector<SharedRegion> regions_;
   double open_bound_ = kInf;
 };
 

@@ -26,4 +26,5 @@ sweep: {grid: {problem.generate.fruits: [5, 10, 20, 30, 40, 50], problem.generat
 entries:
   - {label: Zhang greedy, method: zhang-greedy}
   - {label: balanced fruit, method: balanced-fruit}
-  - {label: makespan, method: makespan}
+  - {label: makespan (regions), method: makespan}
+  - {label: makespan (fruits), method: makespan, set: {sharing: fruit}}

@@ -30,4 +30,4 @@ sweep: {grid: {problem.generate.fruits: [4, 6, 8, 10], problem.generate.seed: [1
 entries:
   - {label: random traversal, method: zhang-greedy, runs: 3, sweep: {list: [{problem.sequencer: random}]}}
   - {label: SA, method: zhang-greedy, runs: 3, sweep: {list: [{problem.sequencer: sa}]}}
-  - {label: proven optimum, method: makespan, sweep: {list: [{problem.exact_max_fruits: 12}]}}
+  - {label: proven optimum (collision rule), method: makespan, sweep: {list: [{problem.exact_max_fruits: 12}]}}

@@ -177,6 +177,8 @@ json allocate_json(const AllocateOutcome& o) {
            {"reach", o.reach},
            {"message", r.message},
            {"runtime_s", o.runtime_s}};
+  if (r.lower_bound > 0) doc["lower_bound"] = r.lower_bound;  // makespan: a proven lower bound (= makespan when proven)
+  if (std::isfinite(r.gap)) doc["gap"] = r.gap;
   if (std::isfinite(o.separation.min_m))
     doc["closest_approach"] = {{"distance_m", o.separation.min_m},
                                {"arms", {o.separation.arm_a + 1, o.separation.arm_b + 1}},

@@ -205,6 +205,8 @@ class AllocateTask final : public Task {
     }
     row["greedy_makespan"] = greedy;
     row["reduction_vs_greedy_pct"] = greedy > 0 ? 100.0 * (greedy - res.makespan) / greedy : 0.0;
+    if (res.lower_bound > 0) row["lower_bound"] = res.lower_bound;
+    if (std::isfinite(res.gap)) row["gap_to_lower_bound"] = res.gap;
     if (!res.message.empty()) row["message"] = res.message;
     row["runtime_s"] = o.runtime_s;
     return row;

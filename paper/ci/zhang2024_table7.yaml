@@ -15,4 +15,5 @@ sweep: {grid: {problem.generate.fruits: [10, 20, 40], problem.generate.seed: [1,
 entries:
   - {label: Zhang greedy, method: zhang-greedy}
   - {label: balanced fruit, method: balanced-fruit}
-  - {label: makespan, method: makespan}
+  - {label: makespan (regions), method: makespan}
+  - {label: makespan (fruits), method: makespan, set: {sharing: fruit}}

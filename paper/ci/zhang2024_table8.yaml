@@ -18,4 +18,5 @@ sweep:
 entries:
   - {label: Zhang greedy, method: zhang-greedy}
   - {label: balanced fruit, method: balanced-fruit}
-  - {label: makespan, method: makespan}
+  - {label: makespan (regions), method: makespan}
+  - {label: makespan (fruits), method: makespan, set: {sharing: fruit}}

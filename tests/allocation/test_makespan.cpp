@@ -48,7 +48,10 @@ AllocationProblem row(std::size_t arms, const std::vector<Fruit>& f) {
   return row_problem(l, f, "fruits.csv");
 }
 
-AllocationResult run(const AllocationProblem& p, const std::string& method, const Settings& settings = {}) {
+/// `makespan` here shares regions fruit by fruit (sharing: fruit) unless the settings say otherwise.
+AllocationResult run(const AllocationProblem& p, const std::string& method, Settings settings = {}) {
+  const bool sharing_given = std::any_of(settings.begin(), settings.end(), [](const Setting& x) { return x.key == "sharing"; });
+  if (method == "makespan" && !sharing_given) settings.push_back({"sharing", "fruit", {"test", 0, "sharing"}});
   return allocation_methods().create(method, settings)->allocate(p, Sequencer{});
 }
 
@@ -89,9 +92,10 @@ void expect_costs_of_orders(const AllocationProblem& p, const AllocationResult& 
   EXPECT_DOUBLE_EQ(r.makespan, largest);
 }
 
-/// The least makespan over every allocation of every reachable fruit, each arm's tour by brute force over its
-/// visiting orders under arm_cost.
-double brute_makespan(const AllocationProblem& p) {
+/// The least makespan over every allocation of every reachable fruit (whole_regions: only those that give every
+/// shared region whole to one arm, Zhang's collision rule), each arm's tour by brute force over its visiting orders
+/// under arm_cost.
+double brute_makespan(const AllocationProblem& p, bool whole_regions = false) {
   auto tour = [&](std::size_t a, std::vector<std::size_t> s) {
     std::sort(s.begin(), s.end());
     double best = std::numeric_limits<double>::infinity();
@@ -107,8 +111,10 @@ double brute_makespan(const AllocationProblem& p) {
   while (true) {
     std::vector<std::vector<std::size_t>> sets(p.arms.size());
     bool ok = true;
+    std::map<std::uint32_t, std::size_t> region_arm;
     for (std::size_t k = 0; k < reachable.size() && ok; ++k) {
       ok = p.reach[reachable[k]] >> choice[k] & 1u;
+      if (whole_regions && ok) ok = region_arm.emplace(p.reach[reachable[k]], choice[k]).first->second == choice[k];
       sets[choice[k]].push_back(reachable[k]);
     }
     if (ok) {
@@ -369,6 +375,59 @@ TEST(Makespan, IsDeterministicAndItsOptionsAreChecked) {
     ASSERT_TRUE(e.has_value()) << bad[0].key;
     EXPECT_EQ(e->where().key, bad[0].key);
   }
+}
+
+}  // namespace
+}  // namespace pickopt::allocation
+
+namespace pickopt::allocation {
+namespace {
+
+TEST(MakespanRegions, TheCollisionRuleIsTheDefaultAndEqualsBruteForceOverWholeRegions) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::size_t arms = seed % 2 == 0 ? 3 : 2;
+    const auto p = row(arms, random_fruits(8, arms, seed));
+    const AllocationResult r = allocation_methods().create("makespan")->allocate(p, Sequencer{});  // sharing: region
+    EXPECT_TRUE(r.proven_optimal) << r.message;
+    EXPECT_THAT(r.message, HasSubstr("collision rule"));
+    EXPECT_NEAR(r.makespan, brute_makespan(p, true), 1e-9) << "seed " << seed;
+    EXPECT_GE(r.makespan, brute_makespan(p) - 1e-9);  // fruit sharing can only do better
+    EXPECT_LE(r.makespan, run(p, "zhang-greedy").makespan + 1e-12);
+    expect_partition(p, r);
+    std::map<std::uint32_t, std::size_t> arm_of_region;  // every shared region worked by one arm
+    for (std::size_t a = 0; a < r.arms.size(); ++a)
+      for (const auto f : r.arms[a].order)
+        if (std::popcount(p.reach[f]) > 1) {
+          EXPECT_EQ(arm_of_region.emplace(p.reach[f], a).first->second, a) << "seed " << seed;
+        }
+  }
+}
+
+TEST(MakespanRegions, ASixtyFruitThreeArmRowIsProvenUnderTheCollisionRule) {
+  const auto p = row(3, random_fruits(60, 3, 27));
+  const AllocationResult r = run(p, "makespan", set("sharing", "region"));
+  EXPECT_TRUE(r.proven_optimal) << r.message;
+  EXPECT_LE(r.makespan, run(p, "zhang-greedy").makespan + 1e-12);
+  EXPECT_GE(r.makespan, run(p, "makespan").makespan - 1e-9);  // sharing: fruit is at least as good
+  expect_partition(p, r);
+}
+
+TEST(MakespanSeparation, AMinimumSeparationKeepsTheArmsApartOrIsInfeasible) {
+  const auto p = row(2, generate_union_fruits({{0, 0}, {1, 0}}, 0.8, 0.6, 14, 2));
+  const AllocationResult free = run(p, "makespan");
+  const double closest = closest_approach(p, free.arms).min_m;
+  ASSERT_GT(closest, 0.05);
+  // a separation the free optimum keeps changes nothing
+  EXPECT_NEAR(run(p, "makespan", set("min_separation_m", format_number(closest * 0.5))).makespan, free.makespan, 1e-12);
+  // more than it keeps: the optimum among the allocations that keep it, no better than the free one
+  const AllocationResult r = run(p, "makespan", set("min_separation_m", format_number(closest * 1.2)));
+  EXPECT_TRUE(r.proven_optimal) << r.message;
+  EXPECT_GE(closest_approach(p, r.arms).min_m, closest * 1.2 - 1e-12);
+  EXPECT_GT(r.makespan, free.makespan);
+  // more than the bases are apart cannot be kept: the homes are 1 m apart and every arm starts there
+  EXPECT_THROW(run(p, "makespan", set("min_separation_m", "1.5")), InfeasibleError);
+  EXPECT_THROW(run(p, "makespan", {{"min_separation_m", "1.5", {"test", 0, "min_separation_m"}}, {"sharing", "region", {"test", 0, "sharing"}}}),
+               InfeasibleError);
 }
 
 }  // namespace

@@ -8,14 +8,17 @@
 //                   many arms reach them, each whole to the reaching arm with the least task volume so far
 //   balanced-fruit  single fruits of shared regions (not whole regions), minimising the largest task volume (exact:
 //                   max-flow with a capacity per arm, the least capacity that lets every reachable fruit through)
-//   makespan        allocation and sequencing together, minimising the system time (the longest arm's optimal tour):
-//                   a local-search incumbent, then branch and bound over the shared fruits with 1-tree and exact
-//                   (bnb) per-arm tour bounds (proven optimal within its limits; beyond them or on its time limit
-//                   the best found, not proven, with lower_bound and gap)
+//   makespan        allocation and sequencing together, minimising the system time (the longest arm's optimal tour).
+//                   sharing: region (default, Zhang's collision rule: each shared region whole to one arm; depth-first
+//                   over the regions with tour bounds, exact tours at the leaves) or fruit (regions split fruit by
+//                   fruit: a local-search incumbent, then branch and bound over the shared fruits with 1-tree and exact
+//                   (bnb) per-arm tour bounds). Proven optimal within its limits; beyond them or on its time limit the
+//                   best found, not proven, with lower_bound and gap. min_separation_m > 0 keeps only allocations whose
+//                   optimal tours keep the arms that far apart (closest_approach below), checked by the exact searches.
 // Each arm's tour is closed: from its home through its fruits and back (Zhang 5.4: the arm starts from its initial
-// pose). Task volume = number of fruits (Zhang Tables 7-8). Costs: straight-line distance on the plane (m).
-// The collision rule of the paper holds for zhang-greedy (a shared region is worked by one arm); balanced-fruit and
-// makespan share regions fruit by fruit, with no separation model yet.
+// pose). Task volume = number of fruits (Zhang Tables 7-8). Costs: per-arm cost models (distance by default).
+// zhang-greedy and makespan (sharing: region) follow the paper's collision rule; balanced-fruit and makespan
+// (sharing: fruit) share regions fruit by fruit, the separation model then being closest_approach.
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
