@@ -3,7 +3,7 @@
 //  BM_Allocate/<method>/<arms>/<n>: one iteration per fixed seed (5 instances), so Time is the mean time per
 //    allocation; counters are means over the instances: spread (max - min fruits per arm), makespan (m),
 //    proven (share proven optimal), and time_max_s (the slowest instance, s).
-//  BM_MakespanStudy/<arms>/<n>: 10 seeds in one iteration; makespan against zhang-greedy as the method returns it
+//  BM_MakespanStudy/<arms>/<n>: 10 seeds in one iteration; makespan (sharing: fruit, the anchor) against zhang-greedy as the method returns it
 //    (its sequencer's tours) and against zhang-greedy's allocation with optimal (bnb) tours: mean and max
 //    reduction (%), the share of instances where the greedy was already optimal (reduction < 1e-9), the share
 //    proven, and the longest time to proof (s).
@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <string>
 
 #include "pickopt/allocation/allocation.hpp"
@@ -22,7 +23,21 @@ namespace {
 using namespace pickopt;
 using namespace pickopt::allocation;
 
-const char* const kMethods[] = {"zhang-greedy", "balanced-fruit", "makespan"};
+struct Method {
+  const char* label;
+  const char* name;
+  const char* sharing;  ///< makespan's sharing option, "" for the others
+};
+const Method kMethods[] = {{"zhang-greedy", "zhang-greedy", ""},
+                           {"balanced-fruit", "balanced-fruit", ""},
+                           {"makespan-regions", "makespan", "region"},
+                           {"makespan-fruits", "makespan", "fruit"}};
+
+std::unique_ptr<AllocationMethod> make(const Method& m) {
+  Settings s;
+  if (*m.sharing) s.push_back({"sharing", m.sharing, {"bench", 0, "sharing"}});
+  return allocation_methods().create(m.name, s);
+}
 
 AllocationProblem row_instance(std::size_t arms, std::size_t n, std::uint64_t seed) {
   Rng rng(seed, 0);
@@ -45,9 +60,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 void BM_Allocate(benchmark::State& state) {
-  const std::string method = kMethods[state.range(0)];
+  const Method& method = kMethods[state.range(0)];
   const auto arms = static_cast<std::size_t>(state.range(1)), n = static_cast<std::size_t>(state.range(2));
-  const auto m = allocation_methods().create(method);
+  const auto m = make(method);
   std::uint64_t seed = 1;
   double spread = 0, makespan = 0, proven = 0, time_max = 0;
   for (auto _ : state) {
@@ -67,11 +82,11 @@ void BM_Allocate(benchmark::State& state) {
   state.counters["makespan"] = makespan / runs;
   state.counters["proven"] = proven / runs;
   state.counters["time_max_s"] = time_max;
-  state.SetLabel(method);
+  state.SetLabel(method.label);
 }
 
 void allocate_args(benchmark::internal::Benchmark* b) {
-  for (int method = 0; method < 3; ++method)
+  for (int method = 0; method < 4; ++method)
     for (int arms : {2, 3, 4, 6})
       for (int n : {5, 10, 20, 30, 40, 60}) b->Args({method, arms, n});
 }
@@ -89,7 +104,7 @@ void BM_MakespanStudy(benchmark::State& state) {
       const AllocationResult g = allocation_methods().create("zhang-greedy")->allocate(p, Sequencer{});
       const AllocationResult gx = allocation_methods().create("zhang-greedy")->allocate(p, exact_tours);
       const auto t0 = std::chrono::steady_clock::now();
-      const AllocationResult r = allocation_methods().create("makespan")->allocate(p, Sequencer{});
+      const AllocationResult r = make(kMethods[3])->allocate(p, Sequencer{});  // per-fruit sharing (the anchor's)
       const double t = seconds_since(t0);
       const double d = (g.makespan - r.makespan) / g.makespan, dx = (gx.makespan - r.makespan) / gx.makespan;
       red += d, red_max = std::max(red_max, d), optimal += d < 1e-9 ? 1 : 0;
