@@ -159,3 +159,29 @@ TEST(LayoutFile, BadLayoutsAreInputErrorsAtTheirKey) {
 
 }  // namespace
 }  // namespace pickopt::allocation
+
+namespace pickopt::allocation {
+namespace {
+
+TEST(LayoutFile, ReachIsHonouredPerFruitWhereANaiveMultiDepotEncodingIsNot) {
+  // Two AUBO-i5 0.6 m apart; a fruit 5 cm from arm 1's axis lies inside its inner hole (the IK annulus starts at
+  // ~0.12 m) but in arm 2's reach. A naive multi-depot encoding (one tour problem over every fruit with each arm's
+  // home as a depot, i.e. each fruit to its nearest depot) sends it to arm 1, which cannot pick it.
+  const Layout l = parse_layout("plane_height_m: 0.6\nrobot: aubo_i5\nrow: {arms: 2, spacing_m: 0.6}\n", "close.yaml");
+  const std::vector<Fruit> fruits{{"hole", {0.05, 0.0, 0.6}, 0}, {"a", {-0.4, 0.2, 0.6}, 0}, {"b", {0.9, -0.2, 0.6}, 0}};
+  const LayoutProblem lp = layout_problem(l, fruits, "f.csv");
+  ASSERT_EQ(lp.problem.reach[0], 2u) << "the test's premise: only arm 2 reaches the fruit in arm 1's hole";
+  const auto nearest_depot = [&](std::size_t f) {
+    return (lp.problem.fruits[f] - lp.problem.arms[0].base).norm() <= (lp.problem.fruits[f] - lp.problem.arms[1].base).norm() ? 0u : 1u;
+  };
+  EXPECT_EQ(nearest_depot(0), 0u);  // the naive encoding's choice: an arm that cannot reach it
+  for (const char* m : {"zhang-greedy", "balanced-fruit", "makespan"}) {
+    const AllocationResult r = allocation_methods().create(m)->allocate(lp.problem, Sequencer{});
+    for (std::size_t a = 0; a < r.arms.size(); ++a)
+      for (const auto f : r.arms[a].order) EXPECT_TRUE(lp.problem.reach[f] >> a & 1u) << m << ": fruit " << f << " to arm " << a;
+    EXPECT_EQ(std::count(r.arms[1].order.begin(), r.arms[1].order.end(), 0u), 1) << m;
+  }
+}
+
+}  // namespace
+}  // namespace pickopt::allocation
