@@ -12,6 +12,14 @@
 # exact tours) beside them. Our tours return to the home configuration (closed, as every allocation method here);
 # Zhang's end at the last fruit, so our times include one more move per arm. Five fruit sets per size, 3 runs each.
 # makespan = the overall system time (the slower arm), time_s.R1 / R2 = each arm's.
+#
+# Zhang report (overall system, random -> SA): 13.85 -> 10.53 s (4 fruits), 18.97 -> 14.37 (6), 25.36 -> 18.55 (8),
+# 30.94 -> 23.19 s (10): about 24-27 % shorter. What we get (master seed 1, 5 fruit sets x 3 runs): 5.73 -> 5.53 s
+# (3.5 %), 7.90 -> 7.35 (6.9 %), 8.41 -> 7.85 (6.7 %), 11.75 -> 10.02 s (14.8 %); SA equals the proven optimum under
+# the collision rule in every group (5.53, 7.35, 7.85, 10.02 s). Our times are shorter and the saving smaller: our
+# moves are straight synchronised joint moves at the velocity limits with assumed accelerations (Zhang's are
+# Simulink trajectories read from an oscilloscope) and 2-5 fruits per arm leave random orders little to lose. One
+# fruit of the 40 at 8 and 10 fruits lies outside both arms' IK reach (the unreachable column).
 name: zhang2024-table9
 description: Zhang 2024 Table 9, two-arm traverse times, random traversal vs SA per arm after allocation (AUBO-i5, motion time)
 task: allocate
