@@ -19,7 +19,7 @@
 # 50; the lens is 15 % of the union's area), as in Zhang's table (3 of 5 ... 8 of 50, one drawing each). The greedy
 # keeps the volumes within 1.8-5.2 fruits on average (Zhang: 0-4); balanced-fruit within 1.2-2.2, but its makespan is
 # no better (-4.7 ... +1.7 %: even volumes are not even tours). makespan proves every instance; under the collision rule
-# it is 1.0-2.8 % shorter than the greedy on average, sharing fruits 2.9 % (10 fruits) to 7.3 % (50 fruits).
+# it is 0-2.8 % shorter than the greedy on average, sharing fruits 2.9 % (10 fruits) to 7.3 % (50 fruits).
 name: zhang2024-table7
 description: Zhang 2024 Table 7, task allocation for two arms (1 m apart, 0.8 m disc reach, plane 0.6 m)
 task: allocate

@@ -9,7 +9,7 @@
 #
 # What we get (master seed 1, 5 fruit sets per size, 1.1 s in all): on the triangle all seven regions are populated
 # (60 fruits: 15.8 shared by two or three arms, 3.4 by all three); on the row R1+R3 and R1+R2+R3 stay empty. The
-# greedy keeps the volumes within 1.4-4.0 fruits (Zhang's Table 8: 0-6). makespan proves every instance: at 60
+# greedy keeps the volumes within 1.4-4.0 fruits (Zhang's Table 8: 1-6). makespan proves every instance: at 60
 # fruits 5.9 % (triangle) and 8.5 % (row) shorter than the greedy under the collision rule, 10.6 % and 15.5 % sharing
 # fruits.
 name: zhang2024-table8

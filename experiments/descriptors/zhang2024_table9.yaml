@@ -19,7 +19,7 @@
 # the collision rule in every group (5.53, 7.35, 7.85, 10.02 s). Our times are shorter and the saving smaller: our
 # moves are straight synchronised joint moves at the velocity limits with assumed accelerations (Zhang's are
 # Simulink trajectories read from an oscilloscope) and 2-5 fruits per arm leave random orders little to lose. One
-# fruit of the 40 at 8 and 10 fruits lies outside both arms' IK reach (the unreachable column).
+# fruit in one of the five sets of 8 and of 10 fruits lies outside both arms' IK reach (the unreachable column).
 name: zhang2024-table9
 description: Zhang 2024 Table 9, two-arm traverse times, random traversal vs SA per arm after allocation (AUBO-i5, motion time)
 task: allocate
