@@ -25,12 +25,13 @@ void add_solve_command(CLI::App& app, Output& out) {
   static std::vector<std::string> sets;
   static std::string tour_out;
   static Format format = Format::Table;
-  run.solver = "sa";
+  run.solver = "auto";
   sub->add_option("--instance", spec.instance, "TSPLIB .tsp file (costs use TSPLIB rounding)");
   sub->add_option("--fruits", spec.fruits, "fruit CSV: id,x,y,z[,mass_g] in metres, with a header");
   sub->add_option("--objective", spec.objective,
                   "with --fruits: distance-2d (default; Zhang ignores z) or distance-3d; joint-space objectives: pickopt plan");
-  sub->add_option("--solver", run.solver, "solver name (see `pickopt solvers`)")->capture_default_str();
+  sub->add_option("--solver", run.solver, "solver name (see `pickopt solvers`; auto: held-karp, bnb or iterated local search by size, with a proof or a certified gap)")
+      ->capture_default_str();
   sub->add_option("--set", sets, "solver option key=value (repeatable)");
   add_seed_option(sub, "--seed", run.seed, "master seed; run r draws from its stream r (Rng::for_run(seed, r))");
   add_integer_option(sub, "--runs", run.runs, std::size_t{1}, experiments::kMaxRuns, "independent runs");

@@ -71,7 +71,7 @@ INSTANTIATE_TEST_SUITE_P(Exact, ExactVsBruteForce, ::testing::ValuesIn(test::bui
                          [](const auto& tp) { return test::param_name(tp.param); });
 
 TEST(Exact, TheShippedExactSolversAreRegisteredAsExact) {
-  EXPECT_EQ(test::builtin_solvers(test::is_exact), (std::vector<std::string>{"held-karp", "bnb"}));
+  EXPECT_EQ(test::builtin_solvers(test::is_exact), (std::vector<std::string>{"held-karp", "bnb", "auto"}));
 }
 
 TEST(HeldKarp, AgreesWithBnbOnMediumInstances) {

@@ -1,0 +1,41 @@
+#pragma once
+// `auto`: the sequencing solver for people who do not tune (issue 13). The rule, by problem size:
+//   n <= exact_max_n                          held-karp: the proven optimum (2^n n states; under a millisecond at 12)
+//   n <= prove_max_n (asymmetric: _asym)      bnb: its first incumbent is nearest neighbour + iterated local search
+//                                             (20 n kicks), then branch and bound until proven or out of time (then the
+//                                             incumbent and its certified gap)
+//   larger                                    iterated local search (2-opt + Or-opt, double-bridge kicks, kicks_per_node
+//                                             x n kicks within the time), then the Held-Karp / assignment lower bound on
+//                                             what time is left: the certified gap
+// Without a time limit in the budget the run is bounded by default_time_s. Reproducible from the seed whenever no
+// time limit cuts a phase short (evaluation budgets are honoured as by the solvers it calls).
+#include "pickopt/solvers/solver.hpp"
+
+namespace pickopt::solvers {
+
+struct AutoOptions {
+  int exact_max_n = 12;            ///< held-karp up to this many nodes
+  int prove_max_n = 150;           ///< bnb up to this many nodes (symmetric costs)
+  int prove_max_n_asym = 60;       ///< bnb up to this many nodes (asymmetric costs: weaker bounds)
+  int kicks_per_node = 100;        ///< iterated local search beyond prove_max_n: kicks = this x n (within the time)
+  double default_time_s = 10;      ///< wall-time limit when the budget sets none
+  static const OptionTable<AutoOptions>& table();
+  void validate() const;
+};
+
+class AutoSolver final : public Solver {
+ public:
+  static constexpr const char* kName = "auto";
+  static constexpr const char* kSummary =
+      "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 150 (asymmetric 60), else iterated local "
+      "search with kicks scaled to n and the time, plus a lower bound for the gap";
+  static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = true}; }
+  using Options = AutoOptions;
+  explicit AutoSolver(Options o) : o_(validated(std::move(o))) {}
+  SolverResult solve(const SequencingProblem& problem, const Budget& budget, Rng& rng) const override;
+
+ private:
+  Options o_;
+};
+
+}  // namespace pickopt::solvers

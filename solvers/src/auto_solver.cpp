@@ -1,0 +1,69 @@
+// `auto` (auto_solver.hpp): a size rule over held-karp, bnb and iterated local search, with a certified gap.
+#include "pickopt/solvers/auto_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pickopt/core/gap.hpp"
+#include "pickopt/solvers/bounds.hpp"
+#include "pickopt/solvers/exact.hpp"
+#include "pickopt/solvers/heuristics.hpp"
+
+namespace pickopt::solvers {
+
+const OptionTable<AutoOptions>& AutoOptions::table() {
+  static const OptionTable<AutoOptions> t = [] {
+    OptionTable<AutoOptions> o;
+    o.integer("exact_max_n", &AutoOptions::exact_max_n, 0, 20, "held-karp (proven optimum) up to this many nodes");
+    o.integer("prove_max_n", &AutoOptions::prove_max_n, 0, 100000, "bnb (proof, or the certified gap on the time limit) up to this many nodes, symmetric costs");
+    o.integer("prove_max_n_asym", &AutoOptions::prove_max_n_asym, 0, 100000, "the same for asymmetric costs");
+    o.integer("kicks_per_node", &AutoOptions::kicks_per_node, 0, 1000000, "iterated local search beyond prove_max_n: double-bridge kicks per node");
+    o.real("default_time_s", &AutoOptions::default_time_s, o.open(0), o.closed(1e7), "wall-time limit, s, when the budget sets none");
+    return o;
+  }();
+  return t;
+}
+
+void AutoOptions::validate() const {}
+
+SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  Budget b = budget;
+  if (b.max_time_s <= 0) b.max_time_s = o_.default_time_s;
+  const int n = static_cast<int>(p.n);
+  SolverResult r;
+  std::string rule;
+  if (n <= o_.exact_max_n) {
+    rule = fmt::format("held-karp (n = {} <= exact_max_n {})", n, o_.exact_max_n);
+    r = HeldKarpSolver(HeldKarpOptions{}).solve(p, b, rng);
+  } else if (n <= (p.symmetric ? o_.prove_max_n : o_.prove_max_n_asym)) {
+    rule = fmt::format("bnb (n = {} <= {} {})", n, p.symmetric ? "prove_max_n" : "prove_max_n_asym", p.symmetric ? o_.prove_max_n : o_.prove_max_n_asym);
+    BranchAndBoundOptions bo;
+    bo.default_time_s = b.max_time_s;
+    r = BranchAndBoundSolver(bo).solve(p, b, rng);
+  } else {
+    rule = fmt::format("iterated local search ({} kicks per node) and a lower bound (n = {})", o_.kicks_per_node, n);
+    Budget search = b;  // the search takes at most 80 % of the time, the bound what is left
+    search.max_time_s = 0.8 * b.max_time_s;
+    LocalSearchOptions lo;
+    lo.kicks = static_cast<int>(std::min<long long>(static_cast<long long>(o_.kicks_per_node) * n, 100000000));
+    r = solve_local_search(p, search, rng, lo, LocalSearchMoves::Both);
+    const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Budget bound = b;
+    bound.max_time_s = std::max(0.05 * b.max_time_s, b.max_time_s - used);
+    bound.max_evaluations = 0;
+    std::string how;
+    r.lower_bound = lower_bound(p, bound, &how);
+    r.proven_optimal = r.cost <= r.lower_bound + 1e-9 * std::max(1.0, std::abs(r.cost));
+    r.metrics["gap_to_bound"] = gap(r.cost, r.lower_bound);
+    rule += " (" + how + ")";
+  }
+  r.message = "auto: " + rule + (r.message.empty() ? "" : "; " + r.message);
+  r.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace pickopt::solvers

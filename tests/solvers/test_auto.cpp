@@ -1,0 +1,93 @@
+// Issue 13, the `auto` solver (solvers/auto_solver.hpp): its size rule (held-karp, bnb, iterated local search with a
+// lower bound), proofs where it promises them, a certified gap beyond, the default time limit when the budget has
+// none, reproducibility from the seed, and TSPLIB optima.
+#include <gmock/gmock.h>
+
+#include "pickopt/core/fruits.hpp"
+#include "pickopt/core/tsplib.hpp"
+#include "pickopt/solvers/bounds.hpp"
+#include "pickopt_test.hpp"
+#include "solver_properties.hpp"
+
+namespace pickopt {
+namespace {
+
+using ::testing::HasSubstr;
+using solvers::SolverResult;
+using test::is_valid_result;
+using test::run_builtin;
+using test::settings_of;
+
+SequencingProblem disc(std::size_t n, std::uint64_t seed) {
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& f : generate_fruits_disc(n, 0.8, 0.6, seed)) pts.push_back(f.position_m);
+  return make_problem(std::make_shared<EuclideanCost>(pts, 2), "disc" + std::to_string(n));
+}
+
+TEST(Auto, SmallProblemsAreHeldKarpOptima) {
+  const auto p = disc(11, 1);
+  const SolverResult r = run_builtin("auto", p, 1);
+  ASSERT_TRUE(is_valid_result(p, r));
+  EXPECT_TRUE(r.proven_optimal);
+  EXPECT_THAT(r.message, HasSubstr("held-karp"));
+  EXPECT_NEAR(r.cost, run_builtin("held-karp", p, 1).cost, 1e-12);
+}
+
+TEST(Auto, MidSizeProblemsAreProvenByBnb) {
+  for (std::size_t n : {20u, 35u, 60u}) {
+    const auto p = disc(n, n);
+    const SolverResult r = run_builtin("auto", p, 3);
+    ASSERT_TRUE(is_valid_result(p, r));
+    EXPECT_TRUE(r.proven_optimal) << n << ": " << r.message;
+    EXPECT_THAT(r.message, HasSubstr("bnb"));
+    EXPECT_NEAR(r.cost, run_builtin("bnb", p, 3).cost, 1e-9 * r.cost) << n;
+  }
+}
+
+TEST(Auto, ReachesPublishedTsplibOptimaUpToSeventyNodes) {
+  PICKOPT_REQUIRE_DATA(csv, "tsplib/optima.csv");
+  for (const auto& row : test::csv_rows(csv)) {
+    if (std::stoi(row.at("n")) > 70) continue;
+    PICKOPT_REQUIRE_DATA(file, "tsplib/" + row.at("name") + ".tsp");
+    const TsplibInstance inst = read_tsplib(file);
+    const SequencingProblem p = make_problem(inst.cost, inst.name, -1, EndRule::Closed, -1, inst.labels);
+    const SolverResult r = run_builtin("auto", p, 1);
+    EXPECT_EQ(r.cost, std::stod(row.at("optimum"))) << row.at("name");
+    EXPECT_TRUE(r.proven_optimal) << row.at("name");
+  }
+}
+
+TEST(Auto, LargeProblemsGetIteratedLocalSearchAndACertifiedGap) {
+  const auto p = disc(220, 5);
+  const SolverResult r = run_builtin("auto", p, 2, settings_of({"prove_max_n=150", "kicks_per_node=20"}));
+  ASSERT_TRUE(is_valid_result(p, r));
+  EXPECT_THAT(r.message, HasSubstr("iterated local search"));
+  ASSERT_TRUE(std::isfinite(r.lower_bound));
+  EXPECT_LE(r.lower_bound, r.cost + 1e-9);
+  EXPECT_LT(r.metrics.at("gap_to_bound"), 0.05) << "1-tree bounds of random Euclidean tours are within ~1 % of the optimum";
+  // the kicks cap, not the time, ended the search: the same seed gives the same route
+  EXPECT_EQ(run_builtin("auto", p, 2, settings_of({"prove_max_n=150", "kicks_per_node=20"})).order, r.order);
+}
+
+TEST(Auto, WithoutATimeLimitItsDefaultBoundsTheRun) {
+  // bnb asked to prove 200 nodes in 20 ms: whatever it reaches, the route is valid and the bound certified
+  const auto p = disc(200, 9);
+  const SolverResult r = run_builtin("auto", p, 4, settings_of({"prove_max_n=300", "default_time_s=0.02"}));
+  ASSERT_TRUE(is_valid_result(p, r));
+  if (!r.proven_optimal) {
+    ASSERT_TRUE(std::isfinite(r.lower_bound)) << r.message;
+    EXPECT_LE(r.lower_bound, r.cost + 1e-9);
+  }
+  EXPECT_THAT(r.message, HasSubstr("bnb"));
+}
+
+TEST(Auto, AsymmetricCostsUseTheirOwnLimitAndAreProvenWhenSmall) {
+  const auto p = test::random_problem(40, false, {-1, EndRule::Closed, -1}, 77);
+  const SolverResult r = run_builtin("auto", p, 1);
+  ASSERT_TRUE(is_valid_result(p, r));
+  EXPECT_TRUE(r.proven_optimal) << r.message;
+  EXPECT_THAT(r.message, HasSubstr("prove_max_n_asym"));
+}
+
+}  // namespace
+}  // namespace pickopt
