@@ -345,10 +345,11 @@ ExperimentDescriptor parse_descriptor(const std::string& yaml_text, const std::s
       c.only(e, std::set<std::string>(allowed_entry_keys.begin(), allowed_entry_keys.end()), path);
       ExperimentEntry entry;
       entry.where = c.at(e, path);
-      if (!e[method_key]) throw InputError(c.at(e, path + "." + method_key), "", "missing key", join(method_names));
-      entry.run.solver = c.text(e[method_key], path + "." + method_key);
+      if (!e[method_key] && task.default_method().empty())
+        throw InputError(c.at(e, path + "." + method_key), "", "missing key", join(method_names));
+      entry.run.solver = e[method_key] ? c.text(e[method_key], path + "." + method_key) : task.default_method();
       if (std::find(method_names.begin(), method_names.end(), entry.run.solver) == method_names.end())
-        throw InputError(c.at(e[method_key], path + "." + method_key), entry.run.solver,
+        throw InputError(c.at(e[method_key] ? e[method_key] : e, path + "." + method_key), entry.run.solver,
                          "unknown " + task.method_kind() + did_you_mean(entry.run.solver, method_names), join(method_names));
       const MethodInfo& info = *std::find_if(methods.begin(), methods.end(), [&](const MethodInfo& m) { return m.name == entry.run.solver; });
       entry.label = e["label"] ? c.text(e["label"], path + ".label") : entry.run.solver;

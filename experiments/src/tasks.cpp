@@ -135,6 +135,7 @@ class SequenceTask final : public Task {
   std::string name() const override { return kName; }
   std::string method_key() const override { return "solver"; }
   std::string method_kind() const override { return "solver"; }
+  std::string default_method() const override { return "auto"; }  // an entry without `solver:` (issue 13)
   std::vector<MethodInfo> methods() const override {
     std::vector<MethodInfo> out;
     for (const auto& s : solvers::SolverRegistry::builtin().list()) out.push_back({s.name, s.summary, s.options});

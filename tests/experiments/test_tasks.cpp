@@ -355,6 +355,20 @@ TEST(Tasks, PlanMethodsCompareOnTheSameScenes) {
   }
 }
 
+TEST(Tasks, ASequenceEntryWithoutASolverRunsAutoAndOtherTasksNeedTheirMethod) {
+  const auto rows = run_text("name: t\nproblem: {generate: {fruits: 9}}\nentries:\n  - {label: default}\n");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["solver"], "auto");
+  EXPECT_EQ(rows[0]["proven_optimal"], true);
+  try {
+    parse_descriptor("name: t\ntask: calibrate\nproblem: {synthetic: {pairs: 12}}\nentries:\n  - {label: x}\n", "t.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "entries[0].method");
+    EXPECT_THAT(e.what(), HasSubstr("missing key"));
+  }
+}
+
 TEST(Tasks, EveryShippedDescriptorParsesAndPlans) {
   for (const auto& name : shipped_descriptors()) {
     SCOPED_TRACE(name);

@@ -129,6 +129,8 @@ class Task {
   virtual std::string method_key() const = 0;
   /// For messages: "solver", "point-pair method", "hand-eye method", "workspace method".
   virtual std::string method_kind() const = 0;
+  /// The method of an entry that names none ("" = the entry must name one): `auto` for sequence.
+  virtual std::string default_method() const { return ""; }
   virtual std::vector<MethodInfo> methods() const = 0;
   /// Build the method from settings: unknown options and bad values at each setting's line; a rule between
   /// options that names no line is reported at the setting of its key, else at `fallback`.
