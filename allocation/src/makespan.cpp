@@ -464,8 +464,9 @@ class MakespanSearch {
     r.proven_optimal = finished && tours_proven;
     if (r.proven_optimal) r.lower_bound = r.makespan, r.gap = 0;  // (within the proofs' relative 1e-9)
     const Counters& c = tours_.counters();
-    const std::string work = fmt::format("{} nodes, {} 1-tree bounds, {} exact tours ({} by bnb), {} heuristic tours, {:.3f} s", nodes_,
-                                         c.ascents, c.exact, c.bnb, c.heuristic, elapsed());
+    // no time in the message: rows stay identical run to run (the runtime has its own column)
+    const std::string work = fmt::format("{} nodes, {} 1-tree bounds, {} exact tours ({} by bnb), {} heuristic tours", nodes_, c.ascents, c.exact,
+                                         c.bnb, c.heuristic);
     const std::string gap_text = std::isfinite(r.gap) ? fmt::format("gap {:.4g} % (makespan {:.6g} vs lower bound {:.6g})", 100 * r.gap, r.makespan, lb)
                                                       : std::string("gap unknown (no lower bound above 0)");
     if (!exact_scale)

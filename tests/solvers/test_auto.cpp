@@ -82,7 +82,7 @@ TEST(Auto, WithoutATimeLimitItsDefaultBoundsTheRun) {
 }
 
 TEST(Auto, AsymmetricCostsUseTheirOwnLimitAndAreProvenWhenSmall) {
-  const auto p = test::random_problem(40, false, {-1, EndRule::Closed, -1}, 77);
+  const auto p = test::random_problem(40, false, {-1, EndRule::Closed, -1, "closed"}, 77);
   const SolverResult r = run_builtin("auto", p, 1);
   ASSERT_TRUE(is_valid_result(p, r));
   EXPECT_TRUE(r.proven_optimal) << r.message;
