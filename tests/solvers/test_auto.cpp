@@ -44,10 +44,10 @@ TEST(Auto, MidSizeProblemsAreProvenByBnb) {
   }
 }
 
-TEST(Auto, ReachesPublishedTsplibOptimaUpToSeventyNodes) {
+TEST(Auto, ProvesPublishedTsplibOptimaUpToSixtyNodes) {
   PICKOPT_REQUIRE_DATA(csv, "tsplib/optima.csv");
   for (const auto& row : test::csv_rows(csv)) {
-    if (std::stoi(row.at("n")) > 70) continue;
+    if (std::stoi(row.at("n")) > 60) continue;
     PICKOPT_REQUIRE_DATA(file, "tsplib/" + row.at("name") + ".tsp");
     const TsplibInstance inst = read_tsplib(file);
     const SequencingProblem p = make_problem(inst.cost, inst.name, -1, EndRule::Closed, -1, inst.labels);

@@ -1,7 +1,7 @@
 #pragma once
 // `auto`: the sequencing solver for people who do not tune (issue 13). The rule, by problem size:
 //   n <= exact_max_n                          held-karp: the proven optimum (2^n n states; under a millisecond at 12)
-//   n <= prove_max_n (asymmetric: _asym)      bnb: its first incumbent is nearest neighbour + iterated local search
+//   n <= prove_max_n (60; asymmetric: _asym)  bnb: its first incumbent is nearest neighbour + iterated local search
 //                                             (20 n kicks), then branch and bound until proven or out of time (then the
 //                                             incumbent and its certified gap)
 //   larger                                    iterated local search (2-opt + Or-opt, double-bridge kicks, kicks_per_node
@@ -15,7 +15,7 @@ namespace pickopt::solvers {
 
 struct AutoOptions {
   int exact_max_n = 12;            ///< held-karp up to this many nodes
-  int prove_max_n = 150;           ///< bnb up to this many nodes (symmetric costs)
+  int prove_max_n = 60;            ///< bnb up to this many nodes (symmetric costs; the issue asks proofs up to 60)
   int prove_max_n_asym = 60;       ///< bnb up to this many nodes (asymmetric costs: weaker bounds)
   int kicks_per_node = 100;        ///< iterated local search beyond prove_max_n: kicks = this x n (within the time)
   double default_time_s = 10;      ///< wall-time limit when the budget sets none
@@ -27,7 +27,7 @@ class AutoSolver final : public Solver {
  public:
   static constexpr const char* kName = "auto";
   static constexpr const char* kSummary =
-      "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 150 (asymmetric 60), else iterated local "
+      "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 60 nodes, else iterated local "
       "search with kicks scaled to n and the time, plus a lower bound for the gap";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = true}; }
   using Options = AutoOptions;
