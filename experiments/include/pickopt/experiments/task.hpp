@@ -3,8 +3,8 @@
 // the point-pair methods of `calibrate`, ...), declares its scenario parameters once (ScenarioSchema: type,
 // range, default, doc, which source they belong to), builds each distinct scenario once (prepare) and turns one
 // resolved run into one row of metrics (execute). Tasks are registered by name in the one registry template
-// (core/registry.hpp): `sequence`, `calibrate`, `handeye`, `workspace`, `plan`, `moves` (tasks.cpp); later issues
-// add `allocate` the same way.
+// (core/registry.hpp): `sequence`, `calibrate`, `handeye`, `workspace`, `plan`, `moves` (tasks.cpp) and `allocate`
+// (allocate_task.cpp).
 #include <atomic>
 #include <cstdint>
 #include <limits>
