@@ -165,7 +165,13 @@ std::vector<Fruit> generate_union_fruits(const std::vector<Eigen::Vector2d>& bas
   hi.array() += r;
   Rng rng(seed, 0);
   std::vector<Fruit> out;
-  while (out.size() < n) {
+  // rejection from the bounding box: bounded, so far-apart small discs fail instead of spinning
+  const std::uint64_t max_tries = 100000 + 10000 * static_cast<std::uint64_t>(n);
+  for (std::uint64_t tries = 0; out.size() < n; ++tries) {
+    if (tries == max_tries)
+      throw InfeasibleError(fmt::format("generating {} fruits in {} discs of {} m: the discs cover too little of their bounding box "
+                                        "({} draws gave {} fruits); bring the bases closer or the radius up",
+                                        n, bases.size(), format_number(r), max_tries, out.size()));
     const Eigen::Vector2d q(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
     for (const auto& b : bases)
       if ((q - b).norm() <= r) {

@@ -109,6 +109,10 @@ TEST_F(CliAllocate, GeneratedFruitsLieInTheArmsDiscsAndFollowTheirSeed) {
   EXPECT_EQ(a["fruit_xy_m"].size(), 25u);
   EXPECT_EQ(a["fruit_xy_m"], b["fruit_xy_m"]);
   EXPECT_NE(a["fruit_xy_m"], c["fruit_xy_m"]);
+  // far-apart tiny discs: the rejection sampler gives up with a clear message instead of spinning
+  const auto sparse = run_pickopt({"allocate", "--bases", "0,0 1000,0", "--generate", "5", "--generate-radius", "0.001"});
+  EXPECT_EQ(sparse.exit_code, 3) << sparse.err;
+  EXPECT_THAT(sparse.err, HasSubstr("cover too little"));
   const auto none = run_pickopt({"allocate", "--arms", "2"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_THAT(none.err, HasSubstr("--generate N"));

@@ -75,7 +75,8 @@ AllocationProblem row_problem(const RowLayout& layout, const std::vector<Fruit>&
 
 /// n fruits uniform (by area) in the union of the discs of radius_m around `bases` on the plane z = height_m (Zhang 5.3:
 /// "randomly generated points in the picking plane area of the arms"), ids "1".."n", by rejection from the bounding
-/// box with Rng(seed). InputError (option keys "fruits", "radius_m") for n = 0, no bases or radius_m <= 0.
+/// box with Rng(seed). InputError (option keys "fruits", "radius_m") for n = 0, no bases or radius_m <= 0;
+/// InfeasibleError when 100000 + 10000 n draws do not give n fruits (discs far apart and small for their box).
 std::vector<Fruit> generate_union_fruits(const std::vector<Eigen::Vector2d>& bases, double radius_m, double height_m, std::size_t n,
                                          std::uint64_t seed);
 
