@@ -9,6 +9,7 @@
 #include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/runner.hpp"
 #include "pickopt_test.hpp"
+#include "runner_support.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -16,11 +17,8 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-std::vector<json> run_text(const std::string& text, unsigned threads = 1) {
-  RunnerOptions o;
-  o.threads = threads;
-  return run_sweep(make_plan(parse_descriptor(text, "t.yaml")), o).rows;
-}
+using test_support::run_text;
+using test_support::without_runtime;
 
 TEST(AllocateTask, ThreeArmsOnATriangleHaveSevenRegionsAndARowFive) {
   const std::string head = "name: t\ntask: allocate\nproblem: {generate: {fruits: 60, seed: 3}, bases_m: ";
@@ -54,11 +52,7 @@ TEST(AllocateTask, MakespanRowsCarryTheGreedyReferenceAndAreThreadIndependent) {
       EXPECT_EQ(r["proven"], 1);
     }
   }
-  auto strip = [](std::vector<json> v) {
-    for (auto& r : v) r.erase("runtime_s");
-    return v;
-  };
-  EXPECT_EQ(strip(rows), strip(run_text(d, 2)));
+  EXPECT_EQ(without_runtime(rows), without_runtime(run_text(d, 2)));
 }
 
 TEST(AllocateTask, TheTimeObjectiveWithIkReachTimesEachArm) {

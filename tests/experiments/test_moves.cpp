@@ -17,6 +17,7 @@
 #include "pickopt/experiments/run_model.hpp"
 #include "pickopt/experiments/runner.hpp"
 #include "pickopt_test.hpp"
+#include "runner_support.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -24,16 +25,9 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-std::vector<json> run_text(const std::string& text, unsigned threads = 1) {
-  RunnerOptions o;
-  o.threads = threads;
-  return run_sweep(make_plan(parse_descriptor(text, "t.yaml")), o).rows;
-}
+using test_support::run_text;
+using test_support::without_runtime;
 
-json without_runtime(std::vector<json> rows) {
-  for (auto& r : rows) r.erase("runtime_s");
-  return rows;
-}
 
 TEST(MoveStudy, PearsonAndPartialCorrelationMatchAHandComputation) {
   // x - 3 = (-2, -1, 0, 1, 2), y - 3 = (-1, -2, 1, 0, 2): sxy = 8, sxx = syy = 10, r = 0.8

@@ -16,6 +16,7 @@
 #include "pickopt/experiments/runner.hpp"
 #include "pickopt/experiments/task.hpp"
 #include "pickopt_test.hpp"
+#include "runner_support.hpp"
 
 namespace pickopt::experiments {
 namespace {
@@ -23,16 +24,9 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-std::vector<json> run_text(const std::string& text, unsigned threads = 1, const std::vector<std::string>& overrides = {}) {
-  RunnerOptions o;
-  o.threads = threads;
-  return run_sweep(make_plan(parse_descriptor(text, "t.yaml", ".", overrides)), o).rows;
-}
+using test_support::run_text;
+using test_support::without_runtime;
 
-json without_runtime(std::vector<json> rows) {
-  for (auto& r : rows) r.erase("runtime_s");
-  return rows;
-}
 
 TEST(Tasks, RegistryListsTheShippedTasksAndRefusesUnknownNames) {
   std::vector<std::string> names;
