@@ -25,6 +25,20 @@ double makespan_of(const std::vector<ArmPlan>& arms) {
   return m;
 }
 
+void price_closed_tour(const AllocationProblem& p, std::size_t arm, ArmPlan& plan) {
+  plan.cost = plan.length_m = 0;
+  std::size_t at = 0;
+  Eigen::Vector2d xy = p.arms[arm].home;
+  for (std::size_t k = 0; k <= plan.order.size(); ++k) {
+    const std::size_t to = k < plan.order.size() ? plan.order[k] + 1 : 0;
+    plan.cost += arm_cost(p, arm, at, to);
+    const Eigen::Vector2d next = to == 0 ? p.arms[arm].home : p.fruits[to - 1];
+    plan.length_m += (next - xy).norm();
+    xy = next;
+    at = to;
+  }
+}
+
 AllocationResult sequenced(const AllocationProblem& p, const std::vector<std::vector<std::size_t>>& sets, const Sequencer& s,
                            const char* method) {
   AllocationResult r;
@@ -266,16 +280,7 @@ ArmPlan sequence_arm(const AllocationProblem& p, std::size_t arm, const std::vec
       if (k > 0) plan.order.push_back(fruits[static_cast<std::size_t>(k - 1)]);
     plan.proven_optimal = r.proven_optimal;
   }
-  std::size_t at = 0;
-  Eigen::Vector2d xy = p.arms[arm].home;
-  for (std::size_t k = 0; k <= plan.order.size(); ++k) {
-    const std::size_t to = k < plan.order.size() ? plan.order[k] + 1 : 0;
-    plan.cost += arm_cost(p, arm, at, to);
-    const Eigen::Vector2d next = to == 0 ? p.arms[arm].home : p.fruits[to - 1];
-    plan.length_m += (next - xy).norm();
-    xy = next;
-    at = to;
-  }
+  detail::price_closed_tour(p, arm, plan);
   return plan;
 }
 

@@ -788,16 +788,7 @@ class MakespanSearch {
     ArmPlan pl;
     for (const int l : tour)
       if (l != 0) pl.order.push_back(s.fruit[static_cast<std::size_t>(l - 1)]);
-    std::size_t at = 0;
-    Eigen::Vector2d xy = p_.arms[a].home;
-    for (std::size_t k = 0; k <= pl.order.size(); ++k) {  // as sequence_arm
-      const std::size_t to = k < pl.order.size() ? pl.order[k] + 1 : 0;
-      pl.cost += arm_cost(p_, a, at, to);
-      const Eigen::Vector2d next = to == 0 ? p_.arms[a].home : p_.fruits[to - 1];
-      pl.length_m += (next - xy).norm();
-      xy = next;
-      at = to;
-    }
+    price_closed_tour(p_, a, pl);
     pl.proven_optimal = proven;
     return pl;
   }
