@@ -212,7 +212,7 @@ EnergyFit fit_energy(const std::vector<MeasuredRun>& runs, const EnergyFitOption
     for (const auto& r : runs)
       if (std::isnan(quantity(r, t)))
         throw InputError(where, t, fmt::format("run {} (line {}) has no {} column", r.id, r.line, term_info(t).quantity),
-                         "--terms from what these runs have: " + joined(available) +
+                         "terms from what these runs have: " + joined(available) +
                              (available.size() <= 2 ? " (runs with only time and energy determine P0 and a fixed offset, nothing else)" : ""));
   // what the runs determine: X (n x k), columns scaled; a term is determined iff no null-space direction touches it
   Eigen::MatrixXd X(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k));
@@ -235,7 +235,7 @@ EnergyFit fit_energy(const std::vector<MeasuredRun>& runs, const EnergyFitOption
                                   : "the runs' quantities for " + joined(not_determined) + " are proportional to each other's or to the other terms'";
     throw InputError(where, joined(o.terms), "under-determined fit: " + why,
                      determined.empty() ? "more runs, with quantities that vary independently"
-                                        : "--terms " + joined(determined) + " (what these runs determine), or more runs that vary the others");
+                                        : "terms " + joined(determined) + " (what these runs determine), or more runs that vary the others");
   }
   // the fit: theta >= 0, optionally Huber
   std::vector<double> theta(k, 0.0);

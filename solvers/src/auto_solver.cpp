@@ -24,6 +24,9 @@ const OptionTable<AutoOptions>& AutoOptions::table() {
               "iterated local search beyond prove_max_n: double-bridge kicks per node and trial (measured: LK "
               "stagnates after about 10 n kicks; independent trials then help more than further kicks)");
     o.integer("trials", &AutoOptions::trials, 1, 1000, "independent iterated local searches from distinct starts, the best kept");
+    o.integer("stall_per_node", &AutoOptions::stall_per_node, 0, 1000000,
+              "a trial ends after max(100, stall_per_node x n) consecutive kicks without a better route (0 = never)");
+    o.integer("agree", &AutoOptions::agree, 0, 1, "1 = no further trial once two trials end at the same cost");
     o.real("default_time_s", &AutoOptions::default_time_s, o.open(0), o.closed(1e7), "wall-time limit, s, when the budget sets none");
     return o;
   }();
@@ -55,6 +58,9 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
     LocalSearchOptions lo;
     lo.starts = o_.trials;
     lo.kicks = static_cast<int>(std::min<long long>(static_cast<long long>(o_.kicks_per_node) * n, 100000000));
+    if (o_.stall_per_node > 0)
+      lo.stall = static_cast<int>(std::min<long long>(std::max<long long>(100, static_cast<long long>(o_.stall_per_node) * n), 100000000));
+    lo.agree = o_.agree;
     r = solve_local_search(p, search, rng, lo, LocalSearchMoves::Both);
     const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Budget bound = b;

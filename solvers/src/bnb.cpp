@@ -372,8 +372,12 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
   Search s(f, progress);
   std::vector<int> tour = tour_from_route(f, greedy_route(p));
   s.offer(tour);
-  // 20 n kicks (chosen, not tuned: a near-optimal incumbent lets elimination and pruning work from the root on)
+  // 20 n kicks (chosen, not tuned: a near-optimal incumbent lets elimination and pruning work from the root on),
+  // on symmetric costs ended after max(100, 2 n) kicks without a better tour (auto's rule; measured: eil51's proof
+  // 57 -> 32 ms with the same incumbent; on asymmetric costs the Or-3opt search improves later, and a generated
+  // 100-node ATSP's proof took 5.6 s instead of 3.6 s from a 0.13 % worse incumbent, so no stall there)
   const int kicks = options_.kicks > 0 ? options_.kicks : 20 * static_cast<int>(p.n);
+  const int stall = options_.kicks > 0 || !p.symmetric ? 0 : std::max(100, 2 * static_cast<int>(p.n));
   {
     // the first incumbent may use a fifth of the budget, the search the rest (chosen, not tuned: the proof is
     // the expensive part)
@@ -383,7 +387,7 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
     if (budget.max_evaluations > 0) first.max_evaluations = std::max<std::uint64_t>(first.max_evaluations, 1);
     first.target_cost = -kInf;
     Progress ils(first);
-    improve_tour(f, tour, rng, kicks, &ils);
+    improve_tour(f, tour, rng, kicks, &ils, stall);
     progress.count(ils.evaluations());
   }
   s.offer(tour);

@@ -650,7 +650,8 @@ double improve(const SequencingProblem& p, std::vector<int>& order, const LocalS
     search.set_pruning(true);
     std::vector<int> best = order;
     double best_cost = search.cost();
-    for (int k = 0; k < config.kicks && !progress.should_stop(); ++k) {
+    for (int k = 0, since = 0; k < config.kicks && !progress.should_stop(); ++k) {
+      if (config.stall > 0 && since >= config.stall) break;
       if (f.closed) search.rotate_by(static_cast<int>(rng.below(static_cast<std::uint32_t>(f.n))));
       if (!search.kick(rng)) break;
       // a kick is itself an Or-3opt move, which that search would simply undo: two kicks then, so that no
@@ -660,8 +661,9 @@ double improve(const SequencingProblem& p, std::vector<int>& order, const LocalS
         search.kick(rng);
       }
       search.run();
+      ++since;
       if (search.cost() <= best_cost + search.eps()) {  // accept equal routes too (plateau moves)
-        if (search.cost() < best_cost - search.eps()) progress.improved(search.cost() + reported_offset);
+        if (search.cost() < best_cost - search.eps()) progress.improved(search.cost() + reported_offset), since = 0;
         best = order;
         best_cost = search.cost();
       } else {
@@ -708,7 +710,11 @@ const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
                  "ls only, symmetric closed tours: Lin-Kernighan moves of up to this many flips (1 = plain 2-opt)")
                 .integer("or3opt", &LocalSearchOptions::or3opt, 0, 1,
                  "ls only, where Lin-Kernighan does not apply (asymmetric costs, open paths): 1 = also Or-3opt "
-                 "moves (exchange two consecutive segments of any length, no reversal)");
+                 "moves (exchange two consecutive segments of any length, no reversal)")
+        .integer("stall", &LocalSearchOptions::stall, 0, 100000000,
+                 "end a start's kicks after this many consecutive kicks without a better route (0 = never)")
+        .integer("agree", &LocalSearchOptions::agree, 0, 1,
+                 "1 = end the starts once two of them end at the same cost (taken as evidence of the optimum)");
     return tab;
   }();
   return t;
@@ -719,7 +725,7 @@ SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget
   Progress progress(budget);
   const bool ls = moves == LocalSearchMoves::Both;
   const int kicks = o.kicks >= 0 ? o.kicks : static_cast<int>(std::min<std::size_t>(10 * p.n, 100000000));
-  const LocalSearchConfig cfg{moves, o.neighbours, kicks, o.kick_segment, ls ? o.lk_depth : 1, ls && o.or3opt == 1};
+  const LocalSearchConfig cfg{moves, o.neighbours, kicks, o.kick_segment, ls ? o.lk_depth : 1, ls && o.or3opt == 1, o.stall};
   const std::vector<int> firsts = possible_first_nodes(p);
   const std::size_t nn_starts =
       o.init == "nearest" ? std::min(firsts.size(), static_cast<std::size_t>(o.starts)) : std::size_t{0};
@@ -735,11 +741,13 @@ SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget
     if (s == 0) first_initial = route_cost(p, route);
     const double cost = local_search(p, route, cfg, progress, rng);
     ++done;
+    const bool agreed = o.agree == 1 && !best.empty() && std::abs(cost - best_cost) <= 1e-9 * std::max(1.0, std::abs(cost));
     if (best.empty() || cost < best_cost) {
       best = std::move(route);
       best_cost = cost;
       progress.improved(cost);
     }
+    if (agreed) break;
   }
   normalise_route(p, best);
   SolverResult r = progress.finish(std::move(best), best_cost);

@@ -48,10 +48,13 @@ AscentSettings bound_settings(int n) {
   AscentSettings s;
   // 30 n iterations within [200, 4000] (chosen, not tuned); the cap keeps n = 1000 near a second
   s.max_iterations = std::max(200, std::min(30 * n, 4000));
-  // halve after n / 2 non-improving iterations, within [10, max_iterations / 20] (chosen, not tuned)
-  s.patience = std::max(10, std::min(n / 2, s.max_iterations / 20));
+  // halve after n / 10 non-improving iterations, within [10, max_iterations / 20] (measured against n / 2 on
+  // st70..pr1002: the same bounds to 0.05 % of the optimum except lin318 (0.34 -> 0.48 %), 1.4-2.5x faster)
+  s.patience = std::max(10, std::min(n / 10, s.max_iterations / 20));
   s.lambda0 = 2.0;     // as Held, Wolfe & Crowder 1974 and Fisher 1981
-  s.min_lambda = 1e-5;  // chosen: 18 halvings of 2; finer than bnb's 1e-4, as a bound runs one ascent, not one per node
+  // 8 halvings of 2 (measured against 1e-5 on kroA200..pr1002 and generated ATSP 171-400: bounds at most 0.014 %
+  // of the optimum lower, 15-35 % less time)
+  s.min_lambda = 1e-2;
   return s;
 }
 

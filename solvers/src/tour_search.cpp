@@ -12,7 +12,7 @@
 
 namespace pickopt::solvers {
 
-double improve_tour(const ClosedTourForm& f, std::vector<int>& tour, Rng& rng, int kicks, Progress* progress) {
+double improve_tour(const ClosedTourForm& f, std::vector<int>& tour, Rng& rng, int kicks, Progress* progress, int stall) {
   if (f.n < 4) return tour_cost(f, tour);
   const auto n = static_cast<std::size_t>(f.n);
   SequencingProblem q;
@@ -32,6 +32,7 @@ double improve_tour(const ClosedTourForm& f, std::vector<int>& tour, Rng& rng, i
   for (std::size_t i = 0; i < n; ++i) q.d[i * n + i] = 0;  // the form's diagonal is unused; keep it finite
   LocalSearchConfig cfg;  // the engine's defaults: both move families, 10 neighbours
   cfg.kicks = kicks;
+  cfg.stall = stall;
   cfg.lk_depth = 5;
   cfg.segment_swap = true;
   // a nested budget: what is left of the caller's, without its target (the form's costs carry the bonus)

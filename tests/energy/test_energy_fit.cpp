@@ -79,7 +79,7 @@ TEST(EnergyFit, UnderDeterminedFitsAreRefusedNamingWhatTheRunsDetermine) {
   const auto prop = input_error([&] { fit_energy(runs, {}, kAt); });
   ASSERT_TRUE(prop.has_value());
   EXPECT_THAT(prop->what(), HasSubstr("p0, rotation are proportional"));
-  EXPECT_THAT(prop->allowed(), HasSubstr("--terms mech, copper"));
+  EXPECT_THAT(prop->allowed(), HasSubstr("terms mech, copper"));
   // Ma et al. 2023's rows (time and energy only) determine P0 (and an offset), nothing else
   const auto ma = read_measured_runs(std::string(PICKOPT_SOURCE_DIR) + "/energy/data/ma2023_table7_8.csv");
   ASSERT_EQ(ma.size(), 6u);

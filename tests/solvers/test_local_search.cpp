@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pickopt/solvers/heuristics.hpp"
 #include "pickopt/solvers/local_search.hpp"
 #include "pickopt_test.hpp"
 #include "solver_properties.hpp"
@@ -151,6 +152,46 @@ TEST(LocalSearch, LinKernighanAndOr3optKeepExactCostsUnderKicks) {
       }
   // not a theorem per instance, but on most the deeper moves reach a route at least as good (measured 38 of 42)
   EXPECT_GE(deeper_not_worse, cases * 3 / 4);
+}
+
+// `stall`: the kicks end after that many kicks in a row without a better route, so a long kick budget is cut short
+// (fewer evaluations) and the route is still a valid local optimum with an exact cost; 0 runs every kick.
+TEST(LocalSearch, StallEndsTheKicksEarly) {
+  for (bool sym : {true, false}) {
+    const SequencingProblem p = random_problem(40, sym, {-1, EndRule::Closed, -1, "closed"}, 31);
+    std::uint64_t evaluations[2];
+    for (int k = 0; k < 2; ++k) {
+      LocalSearchConfig cfg;
+      cfg.kicks = 4000;
+      cfg.lk_depth = 5;
+      cfg.segment_swap = true;
+      cfg.stall = k == 0 ? 0 : 50;
+      Rng rng(5, 0);
+      std::vector<int> order = nearest_neighbour_route(p, 0);
+      Progress progress(Budget{});
+      const double cost = local_search(p, order, cfg, progress, rng);
+      ASSERT_TRUE(route_violation(p, order).empty());
+      EXPECT_NEAR(cost, route_cost(p, order), 1e-9 * cost);
+      evaluations[k] = progress.evaluations();
+    }
+    // 4000 kicks cannot all improve a 40-node route: with stall 50 the run ends far sooner
+    EXPECT_LT(evaluations[1] * 4, evaluations[0]) << (sym ? "sym" : "asym");
+  }
+}
+
+// `agree`: the starts end once one ends at the cost of the best so far (here every start reaches the optimum of a
+// 25-node instance, so two starts run); without it every start runs.
+TEST(LocalSearch, AgreeEndsTheStartsWhenTwoEndAtTheSameCost) {
+  const SequencingProblem p = random_problem(25, true, {-1, EndRule::Closed, -1, "closed"}, 8);
+  for (int agree : {0, 1}) {
+    LocalSearchOptions o;
+    o.starts = 5;
+    o.agree = agree;
+    Rng rng(2, 0);
+    const SolverResult r = solve_local_search(p, Budget{}, rng, o, LocalSearchMoves::Both);
+    ASSERT_TRUE(route_violation(p, r.order).empty());
+    EXPECT_EQ(r.metrics.at("starts_done"), agree == 1 ? 2 : 5);
+  }
 }
 
 TEST(LocalSearch, StopsOnTheEvaluationBudgetWithAValidRoute) {

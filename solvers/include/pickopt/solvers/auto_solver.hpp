@@ -4,11 +4,13 @@
 //   n <= prove_max_n (60; asymmetric: _asym)  bnb: its first incumbent is nearest neighbour + iterated local search
 //                                             (20 n kicks), then branch and bound until proven or out of time (then the
 //                                             incumbent and its certified gap)
-//   larger                                    `ls`: `trials` iterated local searches from distinct nearest-neighbour
-//                                             starts (Lin-Kernighan on symmetric closed tours, else 2-opt + Or-opt +
-//                                             Or-3opt; kicks_per_node x n double-bridge kicks each) within 80 % of the
-//                                             time, then the Held-Karp / assignment lower bound on what time is left:
-//                                             the certified gap
+//   larger                                    `ls`: up to `trials` iterated local searches from distinct nearest-
+//                                             neighbour starts (Lin-Kernighan on symmetric closed tours, else 2-opt +
+//                                             Or-opt + Or-3opt; at most kicks_per_node x n double-bridge kicks each, a
+//                                             trial ending after max(100, stall_per_node x n) kicks without a better
+//                                             route; no further trial once two end at the same cost) within 80 % of
+//                                             the time, then the Held-Karp / assignment lower bound on what time is
+//                                             left: the certified gap
 // Without a time limit in the budget the run is bounded by default_time_s. Reproducible from the seed whenever no
 // time limit cuts a phase short (evaluation budgets are honoured as by the solvers it calls).
 #include "pickopt/solvers/solver.hpp"
@@ -21,6 +23,8 @@ struct AutoOptions {
   int prove_max_n_asym = 60;       ///< bnb up to this many nodes (asymmetric costs: weaker bounds)
   int kicks_per_node = 10;         ///< iterated local search beyond prove_max_n: kicks per trial = this x n
   int trials = 3;                  ///< independent iterated local searches (distinct starts), the best kept
+  int stall_per_node = 2;          ///< a trial ends after max(100, this x n) kicks without a better route (0 = never)
+  int agree = 1;                   ///< 1: no further trial once two trials end at the same cost
   double default_time_s = 10;      ///< wall-time limit when the budget sets none
   static const OptionTable<AutoOptions>& table();
   void validate() const;
@@ -30,8 +34,9 @@ class AutoSolver final : public Solver {
  public:
   static constexpr const char* kName = "auto";
   static constexpr const char* kSummary =
-      "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 60 nodes, else 3 trials of `ls` "
-      "(Lin-Kernighan or Or-3opt, 10 n kicks each, within 80 % of the time) plus a lower bound for the gap";
+      "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 60 nodes, else up to 3 trials of `ls` "
+      "(Lin-Kernighan or Or-3opt, at most 10 n kicks each, a trial ends after max(100, 2 n) kicks without a better "
+      "route, no third trial when two agree; within 80 % of the time) plus a lower bound for the gap";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = true, .evaluation = kUnitDelegated}; }
   using Options = AutoOptions;
   explicit AutoSolver(Options o) : o_(validated(std::move(o))) {}

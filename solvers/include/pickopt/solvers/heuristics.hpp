@@ -160,6 +160,8 @@ struct LocalSearchOptions {
   int kick_segment = 100;         ///< longest segment a kick moves
   int lk_depth = 5;               ///< `ls` only, symmetric closed tours: Lin-Kernighan depth (1 = 2-opt)
   int or3opt = 1;                 ///< `ls` only: also Or-3opt segment exchanges (1) or not (0)
+  int stall = 0;                  ///< end a start's kicks after this many kicks without a better route (0 = never)
+  int agree = 0;                  ///< 1: end the starts once two of them end at the same cost
   static const OptionTable<LocalSearchOptions>& table();
   void validate() const {}
 };

@@ -78,6 +78,7 @@ struct LocalSearchConfig {
   int kick_segment = 100;  ///< longest segment a double-bridge kick exchanges (a "local" double bridge)
   int lk_depth = 1;  ///< symmetric closed tours: Lin-Kernighan moves of up to this many flips (1 = plain 2-opt)
   bool segment_swap = false;  ///< also Or-3opt: exchange two consecutive segments of any length, no reversal
+  int stall = 0;  ///< end the kicks after this many consecutive kicks without a better route (0 = never)
 };
 
 /// Improve `order` (a valid route of `p`) in place to a local optimum of the chosen moves, using neighbour

@@ -180,8 +180,9 @@ double certified(double bound, bool integral);
 
 /// Iterated local search on a cyclic tour of the form by the one local-search engine (local_search.hpp:
 /// Lin-Kernighan when symmetric, Or-3opt when not, Or-opt; `kicks` double-bridge kicks), keeping the required
-/// edges; counts its moves on `progress` and stops within what is left of its budget. Improves `tour` in place,
-/// returns its cost.
-double improve_tour(const ClosedTourForm& form, std::vector<int>& tour, Rng& rng, int kicks, Progress* progress);
+/// edges; counts its moves on `progress` and stops within what is left of its budget, or after `stall` kicks in a
+/// row without a better tour (0 = never). Improves `tour` in place, returns its cost.
+double improve_tour(const ClosedTourForm& form, std::vector<int>& tour, Rng& rng, int kicks, Progress* progress,
+                    int stall = 0);
 
 }  // namespace pickopt::solvers
