@@ -51,8 +51,7 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
     bo.default_time_s = b.max_time_s;
     r = BranchAndBoundSolver(bo).solve(p, b, rng);
   } else {
-    rule = fmt::format("ls: {} trials of iterated local search ({} kicks per node) and a lower bound (n = {})", o_.trials,
-                       o_.kicks_per_node, n);
+
     Budget search = b;  // the search takes at most 80 % of the time, the bound what is left
     search.max_time_s = 0.8 * b.max_time_s;
     LocalSearchOptions lo;
@@ -62,6 +61,11 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
       lo.stall = static_cast<int>(std::min<long long>(std::max<long long>(100, static_cast<long long>(o_.stall_per_node) * n), 100000000));
     lo.agree = o_.agree;
     r = solve_local_search(p, search, rng, lo, LocalSearchMoves::Both);
+    const auto done = r.metrics.find("starts_done");
+    const std::string stall = lo.stall > 0 ? fmt::format(", a trial ending after {} kicks without a better route", lo.stall) : "";
+    rule = fmt::format("ls: {} of up to {} trials of iterated local search (at most {} kicks per node{}) and a lower bound "
+                       "(n = {})",
+                       done == r.metrics.end() ? 0 : static_cast<int>(done->second), o_.trials, o_.kicks_per_node, stall, n);
     const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Budget bound = b;
     bound.max_time_s = std::max(0.05 * b.max_time_s, b.max_time_s - used);

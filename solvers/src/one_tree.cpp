@@ -53,11 +53,13 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
   thread_local std::vector<double> key, parent_cost;
   thread_local std::vector<char> in;
   thread_local std::vector<int> fringe, where;  // nodes with a finite key, not yet in the tree
+  thread_local std::vector<double> fringe_key;  // their keys, contiguous for the scan below
   key.assign(uz(n), kInf);
   parent_cost.assign(uz(n), 0.0);
   in.assign(uz(n), 0);
   where.assign(uz(n), -1);
   fringe.clear();
+  fringe_key.clear();
   in[uz(r)] = 1;
   in[uz(root)] = 1;
   auto relax = [&](int v) {
@@ -67,7 +69,8 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
       if (in[uz(u)]) continue;
       const double k = g.included[uz(e)] ? -kInf : g.cost[uz(e)] + pv + pi[uz(u)];
       if (k < key[uz(u)]) {
-        if (where[uz(u)] < 0) where[uz(u)] = static_cast<int>(fringe.size()), fringe.push_back(u);
+        if (where[uz(u)] < 0) where[uz(u)] = static_cast<int>(fringe.size()), fringe.push_back(u), fringe_key.push_back(k);
+        else fringe_key[uz(where[uz(u)])] = k;
         key[uz(u)] = k;
         t.parent[uz(u)] = v;
         parent_cost[uz(u)] = g.cost[uz(e)];
@@ -79,12 +82,15 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
   for (int step = 0; step < n - 2; ++step) {
     if (fringe.empty()) return false;  // the usable edges do not connect the nodes
     std::size_t best = 0;  // a linear scan of the fringe beats a heap at these sizes (measured)
-    for (std::size_t k = 1; k < fringe.size(); ++k)
-      if (key[uz(fringe[k])] < key[uz(fringe[best])]) best = k;
+    double best_key = fringe_key[0];
+    for (std::size_t k = 1; k < fringe_key.size(); ++k)
+      if (fringe_key[k] < best_key) best_key = fringe_key[k], best = k;
     const int v = fringe[best];
     fringe[best] = fringe.back();
+    fringe_key[best] = fringe_key.back();
     where[uz(fringe[best])] = static_cast<int>(best);
     fringe.pop_back();
+    fringe_key.pop_back();
     where[uz(v)] = -1;
     in[uz(v)] = 1;
     const int pv = t.parent[uz(v)];
