@@ -720,6 +720,24 @@ const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
   return t;
 }
 
+namespace {
+
+/// A fixed start of an open path leaves one nearest-neighbour route. Further starts walk nearest neighbours from
+/// node v over every node, then rotate the walk to begin at the start and move a fixed end last: distinct near-greedy
+/// routes instead of random ones (measured: st70 from node 1 with a free end, two starts with stall 140, seeds 1-3:
+/// 0.74-0.85 M moves from the walk, 0.74-0.97 M from a random second route; the same costs).
+std::vector<int> rotated_nearest_walk(const SequencingProblem& p, int v) {
+  std::vector<int> walk = nearest_neighbour_route(p, v);  // from v, over every node (a fixed end last)
+  if (p.start >= 0) std::rotate(walk.begin(), std::find(walk.begin(), walk.end(), p.start), walk.end());
+  if (p.end == EndRule::Fixed && p.end_node != p.start) {
+    walk.erase(std::find(walk.begin(), walk.end(), p.end_node));
+    walk.push_back(p.end_node);
+  }
+  return walk;
+}
+
+}  // namespace
+
 SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget, Rng& rng,
                                 const LocalSearchOptions& o, LocalSearchMoves moves) {
   Progress progress(budget);
@@ -734,9 +752,13 @@ SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget
   int done = 0;
   for (int s = 0; s < o.starts; ++s) {
     if (s > 0 && progress.should_stop()) break;
-    std::vector<int> route = static_cast<std::size_t>(s) < nn_starts
-                                 ? nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts])
-                                 : random_route(p, rng);
+    std::vector<int> route;
+    if (static_cast<std::size_t>(s) < nn_starts)
+      route = nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts]);
+    else if (o.init == "nearest" && firsts.size() == 1 && p.n > 2)
+      route = rotated_nearest_walk(p, static_cast<int>((static_cast<std::size_t>(s) * p.n / static_cast<std::size_t>(o.starts)) % p.n));
+    else
+      route = random_route(p, rng);
     progress.count();
     if (s == 0) first_initial = route_cost(p, route);
     const double cost = local_search(p, route, cfg, progress, rng);

@@ -194,6 +194,21 @@ TEST(LocalSearch, AgreeEndsTheStartsWhenTwoEndAtTheSameCost) {
   }
 }
 
+// More starts than nearest-neighbour routes (a fixed start of an open path has one): the further starts walk from
+// other nodes, rotated to the start with a fixed end last; every rule gives a valid route from every start.
+TEST(LocalSearch, ExtraStartsOfAFixedStartAreValidRoutes) {
+  for (const auto& rules : all_route_rules(30)) {
+    const SequencingProblem p = random_problem(30, true, rules, 41);
+    LocalSearchOptions o;
+    o.starts = 4;
+    o.kicks = 0;
+    Rng rng(6, 0);
+    const SolverResult r = solve_local_search(p, Budget{}, rng, o, LocalSearchMoves::Both);
+    EXPECT_TRUE(route_violation(p, r.order).empty()) << p.name;
+    EXPECT_EQ(r.metrics.at("starts_done"), 4) << p.name;
+  }
+}
+
 TEST(LocalSearch, StopsOnTheEvaluationBudgetWithAValidRoute) {
   const SequencingProblem p = random_problem(80, true, {2, EndRule::Fixed, 5, "start+end"}, 9);
   Rng rng(1, 0);
