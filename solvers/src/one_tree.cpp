@@ -20,10 +20,13 @@ namespace {
 /// The usable edges of a state matrix as adjacency lists (after reduced-cost elimination a node keeps only
 /// a handful of edges, so the 1-trees of an ascent run on this sparse graph).
 struct CandidateGraph {
-  std::vector<int> begin;    ///< n + 1 offsets into `to`
-  std::vector<int> to;
-  std::vector<double> cost;
-  std::vector<char> included;
+  struct Arc {
+    int to;
+    bool included;
+    double cost;
+  };
+  std::vector<int> begin;  ///< n + 1 offsets into `arcs`
+  std::vector<Arc> arcs;   ///< one array of structs: the relaxation reads all three fields together
 };
 
 CandidateGraph candidate_graph(const ClosedTourForm& f, const EdgeStates& st) {
@@ -33,12 +36,8 @@ CandidateGraph candidate_graph(const ClosedTourForm& f, const EdgeStates& st) {
   for (int i = 0; i < n; ++i) {
     const char* row = st.data() + idx(i, 0, n);
     for (int j = 0; j < n; ++j)
-      if (row[j] != kExcluded) {
-        g.to.push_back(j);
-        g.cost.push_back(f.c[idx(i, j, n)]);
-        g.included.push_back(row[j] == kIncluded);
-      }
-    g.begin[uz(i) + 1] = static_cast<int>(g.to.size());
+      if (row[j] != kExcluded) g.arcs.push_back({j, row[j] == kIncluded, f.c[idx(i, j, n)]});
+    g.begin[uz(i) + 1] = static_cast<int>(g.arcs.size());
   }
   return g;
 }
@@ -50,30 +49,29 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
   t.special = r;
   t.degree.assign(uz(n), 0);
   t.parent.assign(uz(n), -1);
-  thread_local std::vector<double> key, parent_cost;
-  thread_local std::vector<char> in;
+  thread_local std::vector<double> key, parent_cost;  // key -inf: in the tree (or reached by an included edge)
   thread_local std::vector<int> fringe, where;  // nodes with a finite key, not yet in the tree
   thread_local std::vector<double> fringe_key;  // their keys, contiguous for the scan below
   key.assign(uz(n), kInf);
   parent_cost.assign(uz(n), 0.0);
-  in.assign(uz(n), 0);
   where.assign(uz(n), -1);
   fringe.clear();
   fringe_key.clear();
-  in[uz(r)] = 1;
-  in[uz(root)] = 1;
+  key[uz(r)] = -kInf;
+  key[uz(root)] = -kInf;
   auto relax = [&](int v) {
     const double pv = pi[uz(v)];
-    for (int e = g.begin[uz(v)]; e < g.begin[uz(v) + 1]; ++e) {
-      const int u = g.to[uz(e)];
-      if (in[uz(u)]) continue;
-      const double k = g.included[uz(e)] ? -kInf : g.cost[uz(e)] + pv + pi[uz(u)];
-      if (k < key[uz(u)]) {
+    const CandidateGraph::Arc* a = g.arcs.data() + g.begin[uz(v)];
+    const CandidateGraph::Arc* end = g.arcs.data() + g.begin[uz(v) + 1];
+    for (; a != end; ++a) {
+      const int u = a->to;
+      const double k = a->included ? -kInf : a->cost + pv + pi[uz(u)];
+      if (k < key[uz(u)]) {  // never for a node in the tree (key -inf)
         if (where[uz(u)] < 0) where[uz(u)] = static_cast<int>(fringe.size()), fringe.push_back(u), fringe_key.push_back(k);
         else fringe_key[uz(where[uz(u)])] = k;
         key[uz(u)] = k;
         t.parent[uz(u)] = v;
-        parent_cost[uz(u)] = g.cost[uz(e)];
+        parent_cost[uz(u)] = a->cost;
       }
     }
   };
@@ -92,7 +90,7 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
     fringe.pop_back();
     fringe_key.pop_back();
     where[uz(v)] = -1;
-    in[uz(v)] = 1;
+    key[uz(v)] = -kInf;
     const int pv = t.parent[uz(v)];
     value += parent_cost[uz(v)] + pi[uz(v)] + pi[uz(pv)];
     ++t.degree[uz(v)];
@@ -103,15 +101,16 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
   double pick_w[2] = {kInf, kInf};
   int forced = 0;
   for (int e = g.begin[uz(r)]; e < g.begin[uz(r) + 1]; ++e)
-    if (g.included[uz(e)] && forced < 2) {
-      pick[forced] = g.to[uz(e)];
-      pick_w[forced] = g.cost[uz(e)] + pi[uz(r)] + pi[uz(g.to[uz(e)])];
+    if (const auto& a = g.arcs[uz(e)]; a.included && forced < 2) {
+      pick[forced] = a.to;
+      pick_w[forced] = a.cost + pi[uz(r)] + pi[uz(a.to)];
       ++forced;
     }
   for (int e = g.begin[uz(r)]; e < g.begin[uz(r) + 1] && forced < 2; ++e) {
-    if (g.included[uz(e)]) continue;
-    const int u = g.to[uz(e)];
-    const double w = g.cost[uz(e)] + pi[uz(r)] + pi[uz(u)];
+    const auto& a = g.arcs[uz(e)];
+    if (a.included) continue;
+    const int u = a.to;
+    const double w = a.cost + pi[uz(r)] + pi[uz(u)];
     if (w < pick_w[1]) {
       if (forced == 0 && w < pick_w[0]) pick[1] = pick[0], pick_w[1] = pick_w[0], pick[0] = u, pick_w[0] = w;
       else pick[1] = u, pick_w[1] = w;
