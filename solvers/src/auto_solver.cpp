@@ -27,6 +27,13 @@ const OptionTable<AutoOptions>& AutoOptions::table() {
     o.integer("stall_per_node", &AutoOptions::stall_per_node, 0, 1000000,
               "a trial ends after max(100, stall_per_node x n) consecutive kicks without a better route (0 = never)");
     o.integer("agree", &AutoOptions::agree, 0, 1, "1 = no further trial once two trials end at the same cost");
+    o.integer("proof_max_n", &AutoOptions::proof_max_n, 0, 100000,
+              "with proof_evaluations_per_node > 0: the largest symmetric problem that gets the bnb attempt");
+    o.integer("proof_evaluations_per_node", &AutoOptions::proof_evaluations_per_node, 0, 100000000,
+              "beyond prove_max_n: bnb from the search's route within this many evaluations per node, for a proof or "
+              "its certified bound (0 = the lower bound only; measured with 50: 120 fruits in bunches and 200 along "
+              "trellis wires proven in 4-5 thousand evaluations, +0.02-0.1 s; uniform random 100-200 nodes +0.07-0.2 s "
+              "without a proof, a 0.2 % tighter bound)");
     o.real("default_time_s", &AutoOptions::default_time_s, o.open(0), o.closed(1e7), "wall-time limit, s, when the budget sets none");
     return o;
   }();
@@ -70,11 +77,24 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
     Budget bound = b;
     bound.max_time_s = std::max(0.05 * b.max_time_s, b.max_time_s - used);
     bound.max_evaluations = 0;
-    std::string how;
-    r.lower_bound = lower_bound(p, bound, rng, &how, &r.order);
+    if (o_.proof_evaluations_per_node > 0 && n <= o_.proof_max_n && p.symmetric) {
+      bound.max_evaluations = static_cast<std::uint64_t>(o_.proof_evaluations_per_node) * static_cast<std::uint64_t>(n);
+      BranchAndBoundOptions bo;
+      bo.default_time_s = bound.max_time_s;
+      const SolverResult proof = BranchAndBoundSolver(bo).solve_from(p, bound, rng, r.order);
+      if (proof.cost < r.cost) r.order = proof.order, r.cost = proof.cost;
+      r.lower_bound = std::min(r.cost, proof.lower_bound);
+      r.metrics["proof_nodes"] = proof.metrics.count("nodes") ? proof.metrics.at("nodes") : 0;
+      r.metrics["proof_evaluations"] = static_cast<double>(proof.evaluations);
+      r.evaluations += proof.evaluations;
+      rule += proof.proven_optimal ? " (then bnb from its route: proven)" : " (then bnb from its route: " + proof.message + ")";
+    } else {
+      std::string how;
+      r.lower_bound = lower_bound(p, bound, rng, &how, &r.order);
+      rule += " (" + how + ")";
+    }
     r.proven_optimal = r.cost <= r.lower_bound + 1e-9 * std::max(1.0, std::abs(r.cost));
     r.metrics["gap_to_bound"] = gap(r.cost, r.lower_bound);
-    rule += " (" + how + ")";
   }
   r.message = "auto: " + rule + (r.message.empty() ? "" : "; " + r.message);
   r.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -12,6 +12,9 @@
 // search. On a budget stop the result carries the smallest bound of the unexplored nodes (the proven gap).
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "node_matrix.hpp"
 #include "pickopt/core/errors.hpp"
@@ -355,7 +358,19 @@ const OptionTable<BranchAndBoundOptions>& BranchAndBoundOptions::table() {
 
 void BranchAndBoundOptions::validate() const {}  // every option is independent of the others
 
-SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budget& given, Rng& rng) const {
+SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budget& budget, Rng& rng) const {
+  return search(p, budget, rng, nullptr);
+}
+
+SolverResult BranchAndBoundSolver::solve_from(const SequencingProblem& p, const Budget& budget, Rng& rng,
+                                              const std::vector<int>& route) const {
+  if (const std::string why = route_violation(p, route); !why.empty())
+    throw std::logic_error("bnb: the given incumbent is not a valid route: " + why);
+  return search(p, budget, rng, &route);
+}
+
+SolverResult BranchAndBoundSolver::search(const SequencingProblem& p, const Budget& given, Rng& rng,
+                                          const std::vector<int>* given_route) const {
   Budget budget = given;  // a default time limit, so that an exact search never runs for hours unasked
   if (budget.max_time_s <= 0 && options_.default_time_s > 0) budget.max_time_s = options_.default_time_s;
   Progress progress(budget);
@@ -370,7 +385,7 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
   }
   const ClosedTourForm f = closed_tour_form(p);
   Search s(f, progress);
-  std::vector<int> tour = tour_from_route(f, greedy_route(p));
+  std::vector<int> tour = tour_from_route(f, given_route ? *given_route : greedy_route(p));
   s.offer(tour);
   // 20 n kicks (chosen, not tuned: a near-optimal incumbent lets elimination and pruning work from the root on),
   // on symmetric costs ended after max(100, 2 n) kicks without a better tour (auto's rule; measured: eil51's proof
@@ -378,7 +393,7 @@ SolverResult BranchAndBoundSolver::solve(const SequencingProblem& p, const Budge
   // 100-node ATSP's proof took 5.6 s instead of 3.6 s from a 0.13 % worse incumbent, so no stall there)
   const int kicks = options_.kicks > 0 ? options_.kicks : 20 * static_cast<int>(p.n);
   const int stall = options_.kicks > 0 || !p.symmetric ? 0 : std::max(100, 2 * static_cast<int>(p.n));
-  {
+  if (!given_route) {
     // the first incumbent may use a fifth of the budget, the search the rest (chosen, not tuned: the proof is
     // the expensive part)
     Budget first = budget;

@@ -24,6 +24,12 @@ SequencingProblem disc(std::size_t n, std::uint64_t seed) {
   return make_problem(std::make_shared<EuclideanCost>(pts, 2), "disc" + std::to_string(n));
 }
 
+double bnb_cost(const SequencingProblem& p) {
+  const SolverResult r = run_builtin("bnb", p, 1);
+  EXPECT_TRUE(r.proven_optimal) << p.name;
+  return r.cost;
+}
+
 TEST(Auto, SmallProblemsAreHeldKarpOptima) {
   const auto p = disc(11, 1);
   const SolverResult r = run_builtin("auto", p, 1);
@@ -86,6 +92,31 @@ TEST(Auto, LargeProblemsGetIteratedLocalSearchAndACertifiedGap) {
   EXPECT_LT(r.metrics.at("gap_to_bound"), 0.05) << "1-tree bounds of random Euclidean tours are within ~1 % of the optimum";
   // the kicks cap, not the time, ended the search: the same seed gives the same route
   EXPECT_EQ(run_builtin("auto", p, 2, settings_of({"prove_max_n=150", "kicks_per_node=20"})).order, r.order);
+}
+
+// Opted in (proof_evaluations_per_node), a problem beyond prove_max_n gets a bnb attempt from the search's route
+// within an evaluation budget: fruit along trellis wires and in bunches are proven (measured: a few thousand
+// evaluations); at the default (0) the same runs report the lower bound's certified gap only.
+TEST(Auto, OptInProofAttemptProvesStructuredOrchardsBeyondProveMaxN) {
+  auto problem_of = [](const std::vector<Fruit>& fruits, const std::string& name) {
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto& f : fruits) pts.push_back(f.position_m);
+    return make_problem(std::make_shared<EuclideanCost>(pts, 3), name);
+  };
+  const std::vector<SequencingProblem> problems{
+      problem_of(generate_fruits_trellis(120, 4, 1.2, 0.6, 0.6, 0.25, 0.02, 1), "trellis120"),
+      problem_of(generate_fruits_clusters(100, 10, 0.8, 0.08, 0.6, 1), "clusters100")};
+  for (const auto& p : problems) {
+    const SolverResult plain = run_builtin("auto", p, 1);
+    const SolverResult tried = run_builtin("auto", p, 1, settings_of({"proof_evaluations_per_node=50"}));
+    ASSERT_TRUE(is_valid_result(p, tried)) << p.name;
+    EXPECT_THAT(plain.message, HasSubstr("held-karp 1-tree")) << p.name;
+    EXPECT_THAT(tried.message, HasSubstr("then bnb from its route")) << p.name;
+    EXPECT_TRUE(tried.proven_optimal) << p.name << ": " << tried.message;
+    EXPECT_LE(tried.cost, plain.cost + 1e-12) << p.name;
+    EXPECT_LE(tried.metrics.at("proof_evaluations"), 50.0 * static_cast<double>(p.n) + 2000) << p.name;  // one node of slack
+    EXPECT_NEAR(bnb_cost(p), tried.cost, 1e-9 * tried.cost) << p.name;
+  }
 }
 
 TEST(Auto, WithoutATimeLimitItsDefaultBoundsTheRun) {

@@ -9,6 +9,7 @@
 #include "pickopt/core/tsplib.hpp"
 #include "pickopt/solvers/bounds.hpp"
 #include "pickopt/solvers/exact.hpp"
+#include "pickopt/solvers/local_search.hpp"
 #include "pickopt_test.hpp"
 #include "solver_properties.hpp"
 
@@ -146,6 +147,24 @@ TEST(Bnb, EvaluationLimitStopsTheSearch) {
   ASSERT_TRUE(is_valid_result(p, r));
   EXPECT_EQ(r.termination, Termination::MaxEvaluations);
   EXPECT_LE(r.lower_bound, r.cost);
+}
+
+// solve_from: the caller's route as the first incumbent (no incumbent search of bnb's own) proves the same optimum,
+// on every rule, symmetric and asymmetric, from a poor (random) route too; an invalid route is a programming error.
+TEST(Bnb, SolveFromAGivenRouteProvesTheSameOptimum) {
+  for (bool sym : {true, false})
+    for (const auto& rules : all_route_rules(14)) {
+      const SequencingProblem p = random_problem(14, sym, rules, 61 + (sym ? 1u : 0u));
+      Rng rng(4, 0);
+      const std::vector<int> start = solvers::random_route(p, rng);
+      const SolverResult from = solvers::BranchAndBoundSolver({}).solve_from(p, Budget{}, rng, start);
+      ASSERT_TRUE(is_valid_result(p, from)) << p.name;
+      EXPECT_TRUE(from.proven_optimal) << p.name;
+      EXPECT_NEAR(from.cost, run_builtin("held-karp", p, 1).cost, 1e-9 * from.cost) << p.name;
+    }
+  const SequencingProblem p = random_problem(10, true, {-1, EndRule::Closed, -1, "closed"}, 3);
+  Rng rng(1, 0);
+  EXPECT_THROW(solvers::BranchAndBoundSolver({}).solve_from(p, Budget{}, rng, {0, 1, 2}), std::logic_error);
 }
 
 TEST(Bnb, AsymmetricBoundsAgreeAndProve) {

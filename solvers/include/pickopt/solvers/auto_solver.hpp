@@ -10,7 +10,9 @@
 //                                             trial ending after max(100, stall_per_node x n) kicks without a better
 //                                             route; no further trial once two end at the same cost) within 80 % of
 //                                             the time, then the Held-Karp / assignment lower bound on what time is
-//                                             left: the certified gap
+//                                             left: the certified gap (or, opted in with proof_evaluations_per_node,
+//                                             on symmetric costs up to proof_max_n: bnb from that route within an
+//                                             evaluation budget, a proof or its bound)
 // Without a time limit in the budget the run is bounded by default_time_s. Reproducible from the seed whenever no
 // time limit cuts a phase short (evaluation budgets are honoured as by the solvers it calls).
 #include "pickopt/solvers/solver.hpp"
@@ -25,6 +27,8 @@ struct AutoOptions {
   int trials = 3;                  ///< independent iterated local searches (distinct starts), the best kept
   int stall_per_node = 2;          ///< a trial ends after max(100, this x n) kicks without a better route (0 = never)
   int agree = 1;                   ///< 1: no further trial once two trials end at the same cost
+  int proof_max_n = 250;           ///< beyond prove_max_n and up to this size: a bounded bnb attempt from the search's route
+  int proof_evaluations_per_node = 0;  ///< that attempt's budget: this x n evaluations (0 = no attempt: lower_bound only)
   double default_time_s = 10;      ///< wall-time limit when the budget sets none
   static const OptionTable<AutoOptions>& table();
   void validate() const;

@@ -5,6 +5,7 @@
 // asymmetric costs, open paths and fixed start/end; both return proven optima with lower_bound = cost when
 // they finish, and `bnb` returns the best route and its proven gap when the budget stops it first.
 #include <string>
+#include <vector>
 
 #include "pickopt/core/options.hpp"
 #include "pickopt/solvers/solver.hpp"
@@ -56,8 +57,12 @@ class BranchAndBoundSolver final : public Solver {
   using Options = BranchAndBoundOptions;
   explicit BranchAndBoundSolver(Options options) : options_(validated(std::move(options))) {}
   SolverResult solve(const SequencingProblem& problem, const Budget& budget, Rng& rng) const override;
+  /// The same search with `route` (a valid route of `problem`) as its first incumbent instead of the solver's own
+  /// iterated local search; for callers that already hold a good route (`auto`).
+  SolverResult solve_from(const SequencingProblem& problem, const Budget& budget, Rng& rng, const std::vector<int>& route) const;
 
  private:
+  SolverResult search(const SequencingProblem& problem, const Budget& budget, Rng& rng, const std::vector<int>* route) const;
   Options options_;
 };
 
