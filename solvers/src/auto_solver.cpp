@@ -58,7 +58,6 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
     bo.default_time_s = b.max_time_s;
     r = BranchAndBoundSolver(bo).solve(p, b, rng);
   } else {
-
     Budget search = b;  // the search takes at most 80 % of the time, the bound what is left
     search.max_time_s = 0.8 * b.max_time_s;
     LocalSearchOptions lo;
