@@ -341,7 +341,8 @@ const OptionTable<BranchAndBoundOptions>& BranchAndBoundOptions::table() {
     o.integer("node_iterations", &BranchAndBoundOptions::node_iterations, 0, 10000000,
               "subgradient iterations per branch-and-bound node (0 = automatic: max(60, 2 n))");
     o.integer("kicks", &BranchAndBoundOptions::kicks, 0, 100000000,
-              "iterated-local-search kicks for the first incumbent (0 = automatic: 20 n)");
+              "iterated-local-search kicks for the first incumbent (0 = automatic: 20 n, on symmetric costs ending after "
+              "max(20, n) kicks without a better tour)");
     o.boolean("eliminate", &BranchAndBoundOptions::eliminate, "reduced-cost elimination and fixing of edges that cannot matter for beating the incumbent");
     o.choice("branching", &BranchAndBoundOptions::branching, {"best", "natural"},
              "order of the children in the depth-first search: smallest bound first, or as generated");
@@ -388,11 +389,13 @@ SolverResult BranchAndBoundSolver::search(const SequencingProblem& p, const Budg
   std::vector<int> tour = tour_from_route(f, given_route ? *given_route : greedy_route(p));
   s.offer(tour);
   // 20 n kicks (chosen, not tuned: a near-optimal incumbent lets elimination and pruning work from the root on),
-  // on symmetric costs ended after max(100, 2 n) kicks without a better tour (auto's rule; measured: eil51's proof
-  // 57 -> 32 ms with the same incumbent; on asymmetric costs the Or-3opt search improves later, and a generated
-  // 100-node ATSP's proof took 5.6 s instead of 3.6 s from a 0.13 % worse incumbent, so no stall there)
+  // on symmetric costs ended after max(20, n) kicks without a better tour (measured by instruction counts on 20-60
+  // nodes, TSPLIB and random fruit sets, the same optima and search trees: 100 -> 2 n -> n saved 5-44 % and then
+  // 6-33 %; n / 2 made eil51's open path 3x dearer, its incumbent no longer optimal; before 100 / 2 n, eil51's
+  // proof went 57 -> 32 ms with the same incumbent; on asymmetric costs the Or-3opt search improves later, and a
+  // generated 100-node ATSP's proof took 5.6 s instead of 3.6 s from a 0.13 % worse incumbent, so no stall there)
   const int kicks = options_.kicks > 0 ? options_.kicks : 20 * static_cast<int>(p.n);
-  const int stall = options_.kicks > 0 || !p.symmetric ? 0 : std::max(100, 2 * static_cast<int>(p.n));
+  const int stall = options_.kicks > 0 || !p.symmetric ? 0 : std::max(20, static_cast<int>(p.n));
   if (!given_route) {
     // the first incumbent may use a fifth of the budget, the search the rest (chosen, not tuned: the proof is
     // the expensive part)

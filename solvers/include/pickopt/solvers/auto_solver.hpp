@@ -2,8 +2,9 @@
 // `auto`: the sequencing solver for people who do not tune (issue 13). The rule, by problem size:
 //   n <= exact_max_n                          held-karp: the proven optimum (2^n n states; under a millisecond at 12)
 //   n <= prove_max_n (60; asymmetric: _asym)  bnb: its first incumbent is nearest neighbour + iterated local search
-//                                             (20 n kicks), then branch and bound until proven or out of time (then the
-//                                             incumbent and its certified gap)
+//                                             (at most 20 n kicks; symmetric: ending after max(20, n) kicks without a
+//                                             better tour), then branch and bound until proven or out of time (then
+//                                             the incumbent and its certified gap)
 //   larger                                    `ls`: up to `trials` iterated local searches from distinct nearest-
 //                                             neighbour starts (Lin-Kernighan on symmetric closed tours, else 2-opt +
 //                                             Or-opt + Or-3opt; at most kicks_per_node x n double-bridge kicks each, a
