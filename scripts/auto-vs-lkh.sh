@@ -16,22 +16,23 @@ max_n=${MAX_N:-200}
 [ -x "$pickopt" ] || { echo "auto-vs-lkh: no pickopt executable at $pickopt (build first)" >&2; exit 2; }
 [ -f "$data/optima.csv" ] && [ -f "$data/open_path_optima.csv" ] || {
   echo "auto-vs-lkh: $data needs optima.csv and open_path_optima.csv (../shared/data/tsplib)" >&2; exit 2; }
-pin=()
-command -v taskset > /dev/null && pin=(taskset -c "$(($(nproc) - 1))")
+# pin this shell (and so every command it starts) to the last core once: a taskset per run would add an exec to
+# every timing
+command -v taskset > /dev/null && taskset -pc "$(($(nproc) - 1))" $$ > /dev/null
 lkh=$(command -v LKH || true)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-now() { date +%s%N; }
+[ -n "${EPOCHREALTIME:-}" ] || { echo "auto-vs-lkh: needs bash 5 (\$EPOCHREALTIME)" >&2; exit 2; }
 # least wall time (s) of $repeats runs of the command; its last standard output in $tmp/out
 least_wall() {
   local best=
   for _ in $(seq "$repeats"); do
-    local t0 t1
-    t0=$(now)
-    "${pin[@]}" "$@" > "$tmp/out"
-    t1=$(now)
-    local dt=$((t1 - t0))
+    local t0 t1  # microseconds, read without a fork (a command substitution would add one to every timing)
+    t0=${EPOCHREALTIME/[.,]/}
+    "$@" > "$tmp/out"
+    t1=${EPOCHREALTIME/[.,]/}
+    local dt=$(((10#$t1 - 10#$t0) * 1000))
     if [ -z "$best" ] || [ "$dt" -lt "$best" ]; then best=$dt; fi
   done
   awk -v ns="$best" 'BEGIN { printf "%.3f", ns / 1e9 }'
