@@ -1,4 +1,4 @@
-// The assignment bound of asymmetric costs: Hungarian algorithm, re-solved from a parent's duals
+// The assignment bound of asymmetric costs: Hungarian algorithm, re-solved from a parent's duals, and Karp's patching
 // (detail/bounds_detail.hpp).
 #include "pickopt/solvers/detail/bounds_detail.hpp"
 
@@ -113,6 +113,35 @@ std::vector<std::vector<int>> cycles_of(const std::vector<int>& succ) {
     out.push_back(std::move(cyc));
   }
   return out;
+}
+
+/// Karp's patching: merge the AP subtours into one tour, each time by the cheapest exchange of two arcs
+/// (a->a', b->b') -> (a->b', b->a') between the largest cycle and another, within the root states.
+std::vector<int> patch(const ClosedTourForm& f, const EdgeStates& root, std::vector<int> succ) {
+  const int n = f.n;
+  for (;;) {
+    auto cyc = cycles_of(succ);
+    if (cyc.size() == 1) break;
+    std::sort(cyc.begin(), cyc.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+    double best = kInf;
+    int ba = -1, bb = -1;
+    for (int a : cyc[0])
+      for (std::size_t k = 1; k < cyc.size(); ++k)
+        for (int b : cyc[k]) {
+          const int a2 = succ[uz(a)], b2 = succ[uz(b)];
+          if (root[idx(a, a2, n)] == kIncluded || root[idx(b, b2, n)] == kIncluded) continue;
+          if (root[idx(a, b2, n)] == kExcluded || root[idx(b, a2, n)] == kExcluded) continue;
+          const double d = f.at(a, b2) + f.at(b, a2) - f.at(a, a2) - f.at(b, b2);
+          if (d < best) best = d, ba = a, bb = b;
+        }
+    if (ba < 0) return {};
+    std::swap(succ[uz(ba)], succ[uz(bb)]);
+  }
+  std::vector<int> tour;
+  int cur = 0;
+  do tour.push_back(cur), cur = succ[uz(cur)];
+  while (cur != 0);
+  return tour;
 }
 
 }  // namespace pickopt::solvers

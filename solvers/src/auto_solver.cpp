@@ -66,6 +66,7 @@ SolverResult AutoSolver::solve(const SequencingProblem& p, const Budget& budget,
     if (o_.stall_per_node > 0)
       lo.stall = static_cast<int>(std::min<long long>(std::max<long long>(100, static_cast<long long>(o_.stall_per_node) * n), 100000000));
     lo.agree = o_.agree;
+    if (!p.symmetric) lo.init = "assignment";  // the first trial from Karp's patched assignment (local_search.cpp)
     r = solve_local_search(p, search, rng, lo, LocalSearchMoves::Both);
     const auto done = r.metrics.find("starts_done");
     const std::string stall = lo.stall > 0 ? fmt::format(", a trial ending after {} kicks without a better route", lo.stall) : "";

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "pickopt/solvers/detail/bounds_detail.hpp"
 #include "pickopt/solvers/heuristics.hpp"
 
 namespace pickopt::solvers {
@@ -697,8 +698,11 @@ const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
     T tab;
     tab.integer("neighbours", &LocalSearchOptions::neighbours, 1, 1000,
                 "candidate list length k (5-10 are the usual values, Johnson & McGeoch 1997)")
-        .choice("init", &LocalSearchOptions::init, {"nearest", "random"},
-                "initial route: nearest neighbour or a random route")
+        .choice("init", &LocalSearchOptions::init, {"nearest", "random", "assignment"},
+                "initial route: nearest neighbour, a random route, or (assignment) the optimal assignment's subtours "
+                "patched into one route (Karp 1979) for the first start and nearest neighbour for the others "
+                "(measured on generated ATSP of 120-300 nodes: 0.16 % lower mean cost than nearest neighbour, better "
+                "on 6 of 9; O(n^3))")
         .integer("starts", &LocalSearchOptions::starts, 1, 1000000,
                  "initial routes, best result kept (nearest: distinct start nodes, then random routes)")
         .integer("kicks", &LocalSearchOptions::kicks, -1, 100000000,
@@ -721,6 +725,20 @@ const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
 }
 
 namespace {
+
+/// The optimal assignment of the problem's closed-tour form (each node one successor, fixed ends as required arcs)
+/// with its subtours patched into one tour (Karp 1979), as a route; empty when patching finds no tour.
+std::vector<int> patched_assignment_route(const SequencingProblem& p) {
+  if (p.n < 3) return {};
+  const ClosedTourForm f = closed_tour_form(p);
+  const EdgeStates arcs = initial_states(f);
+  const Assignment ap = solve_assignment(f, arcs);
+  if (!ap.feasible) return {};
+  const std::vector<int> tour = patch(f, arcs, ap.succ);
+  if (tour.empty()) return {};
+  std::vector<int> route = route_from_tour(f, p, tour);
+  return route_violation(p, route).empty() ? route : std::vector<int>{};
+}
 
 /// A fixed start of an open path leaves one nearest-neighbour route. Further starts walk nearest neighbours from
 /// node v over every node, then rotate the walk to begin at the start and move a fixed end last: distinct near-greedy
@@ -746,19 +764,23 @@ SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget
   const LocalSearchConfig cfg{moves, o.neighbours, kicks, o.kick_segment, ls ? o.lk_depth : 1, ls && o.or3opt == 1, o.stall};
   const std::vector<int> firsts = possible_first_nodes(p);
   const std::size_t nn_starts =
-      o.init == "nearest" ? std::min(firsts.size(), static_cast<std::size_t>(o.starts)) : std::size_t{0};
+      o.init != "random" ? std::min(firsts.size(), static_cast<std::size_t>(o.starts)) : std::size_t{0};
   std::vector<int> best;
   double best_cost = 0, first_initial = 0;
   int done = 0;
   for (int s = 0; s < o.starts; ++s) {
     if (s > 0 && progress.should_stop()) break;
     std::vector<int> route;
-    if (static_cast<std::size_t>(s) < nn_starts)
+    if (s == 0 && o.init == "assignment") route = patched_assignment_route(p);
+    if (!route.empty()) {
+      // the first start of init = assignment; a patching that finds no route falls back to the rules below
+    } else if (static_cast<std::size_t>(s) < nn_starts) {
       route = nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts]);
-    else if (o.init == "nearest" && firsts.size() == 1 && p.n > 2)
+    } else if (o.init != "random" && firsts.size() == 1 && p.n > 2) {
       route = rotated_nearest_walk(p, static_cast<int>((static_cast<std::size_t>(s) * p.n / static_cast<std::size_t>(o.starts)) % p.n));
-    else
+    } else {
       route = random_route(p, rng);
+    }
     progress.count();
     if (s == 0) first_initial = route_cost(p, route);
     const double cost = local_search(p, route, cfg, progress, rng);

@@ -139,5 +139,19 @@ TEST(Auto, AsymmetricCostsUseTheirOwnLimitAndAreProvenWhenSmall) {
   EXPECT_THAT(r.message, HasSubstr("prove_max_n_asym"));
 }
 
+// Beyond prove_max_n_asym the first trial starts from the optimal assignment patched into one route (the `ls` start
+// init = assignment), not from nearest neighbour; symmetric costs keep the nearest-neighbour start.
+TEST(Auto, AsymmetricTrialsStartFromThePatchedAssignment) {
+  for (bool sym : {false, true}) {
+    const auto p = test::random_problem(80, sym, {-1, EndRule::Closed, -1, "closed"}, 78);
+    const SolverResult r = run_builtin("auto", p, 1);
+    ASSERT_TRUE(is_valid_result(p, r));
+    const SolverResult a = run_builtin("ls", p, 1, settings_of({"init=assignment", "kicks=0"}));
+    const SolverResult nn = run_builtin("ls", p, 1, settings_of({"kicks=0"}));
+    ASSERT_NE(a.metrics.at("initial_cost"), nn.metrics.at("initial_cost"));
+    EXPECT_EQ(r.metrics.at("initial_cost"), (sym ? nn : a).metrics.at("initial_cost")) << (sym ? "sym" : "asym");
+  }
+}
+
 }  // namespace
 }  // namespace pickopt

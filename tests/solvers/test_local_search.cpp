@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pickopt/solvers/detail/bounds_detail.hpp"
 #include "pickopt/solvers/heuristics.hpp"
 #include "pickopt/solvers/local_search.hpp"
 #include "pickopt_test.hpp"
@@ -207,6 +208,31 @@ TEST(LocalSearch, ExtraStartsOfAFixedStartAreValidRoutes) {
     EXPECT_TRUE(route_violation(p, r.order).empty()) << p.name;
     EXPECT_EQ(r.metrics.at("starts_done"), 4) << p.name;
   }
+}
+
+// init = assignment: the first start is the optimal assignment patched into one route (Karp 1979): a valid route
+// under every rule, on symmetric and asymmetric costs, never below the assignment bound, and on random asymmetric
+// costs (where nearest neighbour is poor) cheaper before the local search than the nearest-neighbour start.
+TEST(LocalSearch, AssignmentStartIsAValidRouteAboveTheAssignmentBound) {
+  for (bool sym : {true, false})
+    for (const auto& rules : all_route_rules(40)) {
+      const SequencingProblem p = random_problem(40, sym, rules, 71 + (sym ? 1u : 0u));
+      const ClosedTourForm f = closed_tour_form(p);
+      const Assignment ap = solve_assignment(f, initial_states(f));
+      ASSERT_TRUE(ap.feasible) << p.name;
+      LocalSearchOptions o;
+      o.kicks = 0;
+      Rng rng(3, 0);
+      const SolverResult nn = solve_local_search(p, Budget{}, rng, o, LocalSearchMoves::Both);
+      o.init = "assignment";
+      const SolverResult r = solve_local_search(p, Budget{}, rng, o, LocalSearchMoves::Both);
+      EXPECT_TRUE(test::is_valid_result(p, r)) << p.name;
+      EXPECT_GE(r.metrics.at("initial_cost"), ap.value - 1e-9) << p.name;
+      EXPECT_GE(r.cost, ap.value - 1e-9) << p.name;
+      if (!sym) {
+        EXPECT_LT(r.metrics.at("initial_cost"), nn.metrics.at("initial_cost")) << p.name;
+      }
+    }
 }
 
 TEST(LocalSearch, StopsOnTheEvaluationBudgetWithAValidRoute) {

@@ -6,14 +6,16 @@
 //                                             better tour), then branch and bound until proven or out of time (then
 //                                             the incumbent and its certified gap)
 //   larger                                    `ls`: up to `trials` iterated local searches from distinct nearest-
-//                                             neighbour starts (Lin-Kernighan on symmetric closed tours, else 2-opt +
-//                                             Or-opt + Or-3opt; at most kicks_per_node x n double-bridge kicks each, a
-//                                             trial ending after max(100, stall_per_node x n) kicks without a better
-//                                             route; no further trial once two end at the same cost) within 80 % of
-//                                             the time, then the Held-Karp / assignment lower bound on what time is
-//                                             left: the certified gap (or, opted in with proof_evaluations_per_node,
-//                                             on symmetric costs up to proof_max_n: bnb from that route within an
-//                                             evaluation budget, a proof or its bound)
+//                                             neighbour starts (on asymmetric costs the first from the optimal
+//                                             assignment patched into one route, Karp 1979; Lin-Kernighan on
+//                                             symmetric closed tours, else 2-opt + Or-opt + Or-3opt; at most
+//                                             kicks_per_node x n double-bridge kicks each, a trial ending after
+//                                             max(100, stall_per_node x n) kicks without a better route; no further
+//                                             trial once two end at the same cost) within 80 % of the time, then the
+//                                             Held-Karp / assignment lower bound on what time is left: the certified
+//                                             gap (or, opted in with proof_evaluations_per_node, on symmetric costs
+//                                             up to proof_max_n: bnb from that route within an evaluation budget, a
+//                                             proof or its bound)
 // Without a time limit in the budget the run is bounded by default_time_s. Reproducible from the seed whenever no
 // time limit cuts a phase short (evaluation budgets are honoured as by the solvers it calls).
 #include "pickopt/solvers/solver.hpp"
@@ -41,7 +43,8 @@ class AutoSolver final : public Solver {
   static constexpr const char* kSummary =
       "the default: held-karp up to 12 nodes, bnb (proof or certified gap) up to 60 nodes, else up to 3 trials of `ls` "
       "(Lin-Kernighan or Or-3opt, at most 10 n kicks each, a trial ends after max(100, 2 n) kicks without a better "
-      "route, no third trial when two agree; within 80 % of the time) plus a lower bound for the gap";
+      "route; on asymmetric costs the first trial starts from Karp's patched assignment; "
+      "no third trial when two agree; within 80 % of the time) plus a lower bound for the gap";
   static Capabilities capabilities() { return {.asymmetric = true, .stochastic = true, .exact = true, .evaluation = kUnitDelegated}; }
   using Options = AutoOptions;
   explicit AutoSolver(Options o) : o_(validated(std::move(o))) {}

@@ -154,7 +154,7 @@ class AcoPsoSolver final : public Solver {
 // ---- 2opt, oropt, ls --------------------------------------------------------------------------------------
 struct LocalSearchOptions {
   int neighbours = 10;            ///< candidate list length k
-  std::string init = "nearest";   ///< initial route: nearest neighbour or random
+  std::string init = "nearest";   ///< initial route: nearest neighbour, random, or assignment (then nearest neighbour)
   int starts = 1;                 ///< initial routes (distinct nearest-neighbour starts, or random ones)
   int kicks = -1;                 ///< iterated local search: double-bridge kicks per start (0 = plain LS, -1 = 10 n)
   int kick_segment = 100;         ///< longest segment a kick moves

@@ -150,6 +150,9 @@ Assignment solve_assignment(const ClosedTourForm& form, const EdgeStates& states
 Assignment reassign(const ClosedTourForm& form, const EdgeStates& states, const Assignment& parent);
 /// Cycles of a successor permutation.
 std::vector<std::vector<int>> cycles_of(const std::vector<int>& succ);
+/// Karp's (1979) patching: the assignment's subtours merged into one tour of the form, each time by the cheapest
+/// exchange of two arcs between the largest cycle and another within `states`; empty when no exchange is allowed.
+std::vector<int> patch(const ClosedTourForm& form, const EdgeStates& states, std::vector<int> succ);
 
 // ---------------------------------------------------------------------------------------------------------
 // transform.cpp: the symmetric 2n-node transform of an asymmetric form
