@@ -132,8 +132,71 @@ int special_node(const ClosedTourForm& f) { return f.dummy >= 0 ? f.dummy : 0; }
 
 }  // namespace
 
+// The same 1-tree as one_tree_on on the complete graph (ties aside), by Prim's algorithm on the dense matrix: no
+// candidate graph of n^2 arcs is built (on pr1002 that took 72 ms of memory traffic per evaluation, the tree 3 ms).
 bool min_one_tree(const ClosedTourForm& f, const EdgeStates& st, const std::vector<double>& pi, OneTree& t) {
-  return one_tree_on(candidate_graph(f, st), f.n, special_node(f), pi, t);
+  const int n = f.n;
+  const int r = special_node(f);
+  const int root = r == 0 ? 1 : 0;
+  t.special = r;
+  t.degree.assign(uz(n), 0);
+  t.parent.assign(uz(n), -1);
+  thread_local std::vector<double> key, parent_cost;  // key -inf: reached by an included edge
+  thread_local std::vector<char> in_tree;
+  key.assign(uz(n), kInf);
+  parent_cost.assign(uz(n), 0.0);
+  in_tree.assign(uz(n), 0);
+  in_tree[uz(r)] = in_tree[uz(root)] = 1;
+  auto relax = [&](int v) {
+    const char* row = st.data() + idx(v, 0, n);
+    const double* c = f.c.data() + idx(v, 0, n);
+    const double pv = pi[uz(v)];
+    for (int u = 0; u < n; ++u) {
+      if (in_tree[uz(u)] || row[u] == kExcluded) continue;
+      const double k = row[u] == kIncluded ? -kInf : c[u] + pv + pi[uz(u)];
+      if (k < key[uz(u)]) key[uz(u)] = k, t.parent[uz(u)] = v, parent_cost[uz(u)] = c[u];
+    }
+  };
+  relax(root);
+  double value = 0;
+  for (int step = 0; step < n - 2; ++step) {
+    int v = -1;
+    double best = kInf;
+    for (int u = 0; u < n; ++u)
+      if (!in_tree[uz(u)] && key[uz(u)] < best) best = key[uz(u)], v = u;
+    if (v < 0) return false;  // the usable edges do not connect the nodes
+    in_tree[uz(v)] = 1;
+    const int pv = t.parent[uz(v)];
+    value += parent_cost[uz(v)] + pi[uz(v)] + pi[uz(pv)];
+    ++t.degree[uz(v)];
+    ++t.degree[uz(pv)];
+    relax(v);
+  }
+  // the special node: its included edges, then its cheapest usable ones (as one_tree_on)
+  int pick[2] = {-1, -1};
+  double pick_w[2] = {kInf, kInf};
+  int forced = 0;
+  const char* row = st.data() + idx(r, 0, n);
+  for (int u = 0; u < n && forced < 2; ++u)
+    if (u != r && row[u] == kIncluded) pick[forced] = u, pick_w[forced] = f.at(r, u) + pi[uz(r)] + pi[uz(u)], ++forced;
+  for (int u = 0; u < n && forced < 2; ++u) {
+    if (u == r || row[u] != kFree) continue;
+    const double w = f.at(r, u) + pi[uz(r)] + pi[uz(u)];
+    if (w < pick_w[1]) {
+      if (forced == 0 && w < pick_w[0]) pick[1] = pick[0], pick_w[1] = pick_w[0], pick[0] = u, pick_w[0] = w;
+      else pick[1] = u, pick_w[1] = w;
+    }
+  }
+  if (pick[0] < 0 || pick[1] < 0) return false;
+  t.s1 = pick[0];
+  t.s2 = pick[1];
+  value += pick_w[0] + pick_w[1];
+  t.degree[uz(r)] = 2;
+  ++t.degree[uz(t.s1)];
+  ++t.degree[uz(t.s2)];
+  for (int i = 0; i < n; ++i) value -= 2 * pi[uz(i)];
+  t.value = value;
+  return true;
 }
 
 std::vector<int> one_tree_tour(const OneTree& t) {

@@ -21,7 +21,7 @@ std::string to_string(Termination t) {
   return "unknown";
 }
 
-Progress::Progress(const Budget& budget) : budget_(budget), t0_(std::chrono::steady_clock::now()) {}
+Progress::Progress(const Budget& budget) : budget_(budget), t0_(std::chrono::steady_clock::now()), last_read_(t0_) {}
 
 double Progress::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
@@ -43,11 +43,20 @@ bool Progress::should_stop() {
   } else if (best_ <= budget_.target_cost) {
     termination_ = Termination::TargetReached;
     stopped_ = true;
-  } else if ((++checks_ & 255u) == 0) {  // the clock and the cancel flag are read every 256 checks
+  } else if ((++checks_ & check_mask_) == 0) {
+    // The clock and the cancel flag are read every check_mask_ + 1 checks, adapted so that reads come every 0.1-1 ms
+    // whatever a check costs: the first check reads it, cheap checks (an SA move, ~25 ns) move to every 256th, and
+    // dear ones (an ascent iteration on 2000 nodes, ~1 ms) back to every one (with a fixed 256, a bound on 1000
+    // asymmetric nodes overran its 0.1 s by 0.34 s).
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_read_).count();
+    last_read_ = now;
+    if (since < 1e-4 && check_mask_ < 255u) check_mask_ = check_mask_ * 2 + 1;
+    else if (since > 1e-3 && check_mask_ > 0) check_mask_ >>= 1;
     if (budget_.cancel && budget_.cancel->load(std::memory_order_relaxed)) {
       termination_ = Termination::Cancelled;
       stopped_ = true;
-    } else if (budget_.max_time_s > 0 && elapsed_s() >= budget_.max_time_s) {
+    } else if (budget_.max_time_s > 0 && std::chrono::duration<double>(now - t0_).count() >= budget_.max_time_s) {
       termination_ = Termination::MaxTime;
       stopped_ = true;
     }

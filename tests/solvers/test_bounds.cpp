@@ -254,6 +254,35 @@ TEST(OneTree, BoundsEveryTourAndMarksToursOfDegreeTwo) {
   }
 }
 
+// min_one_tree (dense Prim on the matrix) and the ascent's own 1-tree (Prim on a candidate graph, one iteration of
+// lagrangian_ascent) agree on the Lagrangian value, with included and excluded edges and random penalties, and the
+// dense tree has n edges with the special node of degree 2.
+TEST(OneTree, DenseTreeEqualsTheCandidateGraphTree) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const test::RouteRules rules = seed % 2 ? test::RouteRules{} : test::RouteRules{2, EndRule::Fixed, 7, "start+end"};
+    const SequencingProblem p = random_problem(30, true, rules, seed);
+    const ClosedTourForm f = closed_tour_form(p);
+    EdgeStates st = initial_states(f);
+    Rng rng(seed, 5);
+    std::vector<double> pi(static_cast<std::size_t>(f.n));
+    for (double& v : pi) v = rng.uniform(-20.0, 20.0);
+    const auto at = [&](std::uint32_t i, std::uint32_t j) -> char& { return st[std::size_t{i} * static_cast<std::size_t>(f.n) + j]; };
+    for (int k = 0; k < 40; ++k) {  // exclude some free edges (a node keeps most of its 30)
+      const std::uint32_t i = rng.below(static_cast<std::uint32_t>(f.n)), j = rng.below(static_cast<std::uint32_t>(f.n));
+      if (i != j && at(i, j) == kFree) at(i, j) = at(j, i) = kExcluded;
+    }
+    OneTree t;
+    ASSERT_TRUE(min_one_tree(f, st, pi, t));
+    AscentSettings one;
+    one.max_iterations = 1;
+    const AscentResult r = lagrangian_ascent(f, st, pi, 1e18, 1e300, one, nullptr);
+    ASSERT_NE(r.status, AscentStatus::Infeasible);
+    EXPECT_NEAR(t.value, r.bound, 1e-9 * std::max(1.0, std::abs(r.bound))) << seed;
+    EXPECT_EQ(std::accumulate(t.degree.begin(), t.degree.end(), 0), 2 * f.n) << seed;
+    EXPECT_EQ(t.degree[static_cast<std::size_t>(t.special)], 2) << seed;
+  }
+}
+
 TEST(ImproveTour, KeepsRequiredEdgesAndNeverWorsens) {
   for (bool symmetric : {true, false})
     for (const auto& rules : all_route_rules(40)) {

@@ -113,6 +113,8 @@ class Progress {
   std::chrono::steady_clock::time_point t0_;
   std::uint64_t evaluations_ = 0;
   std::uint64_t checks_ = 0;
+  std::uint64_t check_mask_ = 0;  ///< the clock is read when (checks_ & check_mask_) == 0 (adapted; see should_stop)
+  std::chrono::steady_clock::time_point last_read_;
   double best_ = std::numeric_limits<double>::infinity();
   bool stopped_ = false;
   Termination termination_ = Termination::Completed;
