@@ -42,6 +42,37 @@ CandidateGraph candidate_graph(const ClosedTourForm& f, const EdgeStates& st) {
   return g;
 }
 
+/// The special node r's two edges of a 1-tree whose spanning tree over the other nodes weighs `value` (penalised):
+/// its included edges first, then its cheapest usable ones; then the Lagrangian value. `arcs(visit)` calls
+/// visit(u, cost, included) for every usable edge r-u in increasing u. False when r has fewer than two.
+template <class Arcs>
+bool finish_one_tree(int n, int r, const std::vector<double>& pi, double value, OneTree& t, Arcs arcs) {
+  int pick[2] = {-1, -1};
+  double pick_w[2] = {kInf, kInf};
+  int forced = 0;
+  arcs([&](int u, double c, bool included) {
+    if (included && forced < 2) pick[forced] = u, pick_w[forced] = c + pi[uz(r)] + pi[uz(u)], ++forced;
+  });
+  arcs([&](int u, double c, bool included) {
+    if (included || forced >= 2) return;
+    const double w = c + pi[uz(r)] + pi[uz(u)];
+    if (w < pick_w[1]) {
+      if (forced == 0 && w < pick_w[0]) pick[1] = pick[0], pick_w[1] = pick_w[0], pick[0] = u, pick_w[0] = w;
+      else pick[1] = u, pick_w[1] = w;
+    }
+  });
+  if (pick[0] < 0 || pick[1] < 0) return false;
+  t.s1 = pick[0];
+  t.s2 = pick[1];
+  value += pick_w[0] + pick_w[1];
+  t.degree[uz(r)] = 2;
+  ++t.degree[uz(t.s1)];
+  ++t.degree[uz(t.s2)];
+  for (int i = 0; i < n; ++i) value -= 2 * pi[uz(i)];
+  t.value = value;
+  return true;
+}
+
 /// Prim's algorithm on the candidate graph over the nodes other than the special one (included edges are
 /// taken first by a key of -inf), then the special node's two cheapest usable edges, included ones first.
 bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double>& pi, OneTree& t) {
@@ -97,35 +128,9 @@ bool one_tree_on(const CandidateGraph& g, int n, int r, const std::vector<double
     ++t.degree[uz(pv)];
     relax(v);
   }
-  int pick[2] = {-1, -1};
-  double pick_w[2] = {kInf, kInf};
-  int forced = 0;
-  for (int e = g.begin[uz(r)]; e < g.begin[uz(r) + 1]; ++e)
-    if (const auto& a = g.arcs[uz(e)]; a.included && forced < 2) {
-      pick[forced] = a.to;
-      pick_w[forced] = a.cost + pi[uz(r)] + pi[uz(a.to)];
-      ++forced;
-    }
-  for (int e = g.begin[uz(r)]; e < g.begin[uz(r) + 1] && forced < 2; ++e) {
-    const auto& a = g.arcs[uz(e)];
-    if (a.included) continue;
-    const int u = a.to;
-    const double w = a.cost + pi[uz(r)] + pi[uz(u)];
-    if (w < pick_w[1]) {
-      if (forced == 0 && w < pick_w[0]) pick[1] = pick[0], pick_w[1] = pick_w[0], pick[0] = u, pick_w[0] = w;
-      else pick[1] = u, pick_w[1] = w;
-    }
-  }
-  if (pick[0] < 0 || pick[1] < 0) return false;
-  t.s1 = pick[0];
-  t.s2 = pick[1];
-  value += pick_w[0] + pick_w[1];
-  t.degree[uz(r)] = 2;
-  ++t.degree[uz(t.s1)];
-  ++t.degree[uz(t.s2)];
-  for (int i = 0; i < n; ++i) value -= 2 * pi[uz(i)];
-  t.value = value;
-  return true;
+  return finish_one_tree(n, r, pi, value, t, [&](auto&& visit) {
+    for (int e = g.begin[uz(r)]; e < g.begin[uz(r) + 1]; ++e) visit(g.arcs[uz(e)].to, g.arcs[uz(e)].cost, g.arcs[uz(e)].included);
+  });
 }
 
 int special_node(const ClosedTourForm& f) { return f.dummy >= 0 ? f.dummy : 0; }
@@ -172,31 +177,11 @@ bool min_one_tree(const ClosedTourForm& f, const EdgeStates& st, const std::vect
     ++t.degree[uz(pv)];
     relax(v);
   }
-  // the special node: its included edges, then its cheapest usable ones (as one_tree_on)
-  int pick[2] = {-1, -1};
-  double pick_w[2] = {kInf, kInf};
-  int forced = 0;
   const char* row = st.data() + idx(r, 0, n);
-  for (int u = 0; u < n && forced < 2; ++u)
-    if (u != r && row[u] == kIncluded) pick[forced] = u, pick_w[forced] = f.at(r, u) + pi[uz(r)] + pi[uz(u)], ++forced;
-  for (int u = 0; u < n && forced < 2; ++u) {
-    if (u == r || row[u] != kFree) continue;
-    const double w = f.at(r, u) + pi[uz(r)] + pi[uz(u)];
-    if (w < pick_w[1]) {
-      if (forced == 0 && w < pick_w[0]) pick[1] = pick[0], pick_w[1] = pick_w[0], pick[0] = u, pick_w[0] = w;
-      else pick[1] = u, pick_w[1] = w;
-    }
-  }
-  if (pick[0] < 0 || pick[1] < 0) return false;
-  t.s1 = pick[0];
-  t.s2 = pick[1];
-  value += pick_w[0] + pick_w[1];
-  t.degree[uz(r)] = 2;
-  ++t.degree[uz(t.s1)];
-  ++t.degree[uz(t.s2)];
-  for (int i = 0; i < n; ++i) value -= 2 * pi[uz(i)];
-  t.value = value;
-  return true;
+  return finish_one_tree(n, r, pi, value, t, [&](auto&& visit) {
+    for (int u = 0; u < n; ++u)
+      if (u != r && row[u] != kExcluded) visit(u, f.at(r, u), row[u] == kIncluded);
+  });
 }
 
 std::vector<int> one_tree_tour(const OneTree& t) {
