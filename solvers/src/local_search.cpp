@@ -701,8 +701,8 @@ const OptionTable<LocalSearchOptions>& LocalSearchOptions::table() {
         .choice("init", &LocalSearchOptions::init, {"nearest", "random", "assignment"},
                 "initial route: nearest neighbour, a random route, or (assignment) the optimal assignment's subtours "
                 "patched into one route (Karp 1979) for the first start and nearest neighbour for the others "
-                "(measured on generated ATSP of 120-300 nodes: 0.16 % lower mean cost than nearest neighbour, better "
-                "on 6 of 9; O(n^3))")
+                "(measured in auto on 11 generated ATSP of 100-400 nodes, 10 seeds: 0.12 % lower mean cost than "
+                "nearest neighbour, lower on 7 of 11; O(n^3))")
         .integer("starts", &LocalSearchOptions::starts, 1, 1000000,
                  "initial routes, best result kept (nearest: distinct start nodes, then random routes)")
         .integer("kicks", &LocalSearchOptions::kicks, -1, 100000000,
@@ -765,22 +765,22 @@ SolverResult solve_local_search(const SequencingProblem& p, const Budget& budget
   const std::vector<int> firsts = possible_first_nodes(p);
   const std::size_t nn_starts =
       o.init != "random" ? std::min(firsts.size(), static_cast<std::size_t>(o.starts)) : std::size_t{0};
+  // start s: distinct nearest-neighbour starts, then (one possible first node) rotated walks, else random routes
+  auto start_route = [&](int s) {
+    if (static_cast<std::size_t>(s) < nn_starts)
+      return nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts]);
+    if (o.init != "random" && firsts.size() == 1 && p.n > 2)
+      return rotated_nearest_walk(p, static_cast<int>((static_cast<std::size_t>(s) * p.n / static_cast<std::size_t>(o.starts)) % p.n));
+    return random_route(p, rng);
+  };
   std::vector<int> best;
   double best_cost = 0, first_initial = 0;
   int done = 0;
   for (int s = 0; s < o.starts; ++s) {
     if (s > 0 && progress.should_stop()) break;
     std::vector<int> route;
-    if (s == 0 && o.init == "assignment") route = patched_assignment_route(p);
-    if (!route.empty()) {
-      // the first start of init = assignment; a patching that finds no route falls back to the rules below
-    } else if (static_cast<std::size_t>(s) < nn_starts) {
-      route = nearest_neighbour_route(p, firsts[static_cast<std::size_t>(s) * firsts.size() / nn_starts]);
-    } else if (o.init != "random" && firsts.size() == 1 && p.n > 2) {
-      route = rotated_nearest_walk(p, static_cast<int>((static_cast<std::size_t>(s) * p.n / static_cast<std::size_t>(o.starts)) % p.n));
-    } else {
-      route = random_route(p, rng);
-    }
+    if (s == 0 && o.init == "assignment") route = patched_assignment_route(p);  // empty when patching finds none
+    if (route.empty()) route = start_route(s);
     progress.count();
     if (s == 0) first_initial = route_cost(p, route);
     const double cost = local_search(p, route, cfg, progress, rng);
